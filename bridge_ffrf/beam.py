@@ -1,0 +1,132 @@
+"""``beam_bridge``: a straight beam bridge of one or more spans, from the same element
+library as the paper bridge. It is the validation workhorse (closed-form frequencies,
+reactions, Fryba's moving-force series).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from .model import FIXED, FREE, BeamSection, BridgeModel, Material, Support, _positive
+
+
+def beam_bridge(
+    spans: Sequence[float],
+    EI: float,
+    mass_per_length: float,
+    elements_per_span: int = 20,
+    bearings: str | float = "pin",
+    EA: float | None = None,
+    planar: bool = True,
+    name: str = "beam_bridge",
+) -> BridgeModel:
+    """A continuous beam along x on supports at the span ends.
+
+    Parameters
+    ----------
+    spans : sequence of float
+        Span lengths [m]; supports ``"support0"`` ... ``"support{n}"`` sit at their ends.
+    EI : float
+        Vertical bending stiffness [N*m^2].
+    mass_per_length : float
+        Mass per unit length [kg/m].
+    elements_per_span : int
+        Beam elements per span; even, so that each midspan is a node.
+    bearings : "pin" or float
+        ``"pin"``: vertical translation fixed at every support, longitudinal at
+        ``support0`` only. A number: vertical spring stiffness [N/m] at every support
+        (longitudinal still fixed at ``support0``).
+    EA : float, optional
+        Axial stiffness [N]; default ``1e6 * EI / max(span)**2`` puts axial modes far above
+        the bending modes of interest (1e4 put one beside the 4th bending mode).
+    planar : bool
+        Hold lateral displacement and the rotations about x and z at every node, so
+        that only vertical-plane motion remains (no lateral or torsional modes).
+
+    Returns
+    -------
+    BridgeModel
+        Nodes ``"N0"`` ... on the deck line (which is the beam axis); named deck
+        points ``"span1_mid"``, ``"span2_mid"``, ...; node set ``"deck"``.
+    """
+    spans = tuple(float(s) for s in spans)
+    if not spans:
+        raise ValueError("beam_bridge: spans must name at least one span")
+    for i, s in enumerate(spans):
+        _positive("beam_bridge", f"spans[{i}]", s)
+    _positive("beam_bridge", "EI", EI)
+    _positive("beam_bridge", "mass_per_length", mass_per_length)
+    if int(elements_per_span) != elements_per_span or elements_per_span < 2 or elements_per_span % 2:
+        raise ValueError(
+            f"beam_bridge: elements_per_span must be an even integer >= 2, got {elements_per_span!r}"
+        )
+    if isinstance(bearings, str):
+        if bearings != "pin":
+            raise ValueError(f"beam_bridge: bearings must be 'pin' or a stiffness [N/m], got {bearings!r}")
+        vertical: float | str = FIXED
+    else:
+        _positive("beam_bridge", "bearings", bearings)
+        vertical = float(bearings)
+    EA = 1e6 * EI / max(spans) ** 2 if EA is None else EA
+    _positive("beam_bridge", "EA", EA)
+
+    E = 1.0e10  # any modulus: the section carries EI and EA
+    section = BeamSection(material="beam", area=EA / E, Iy=EI / E, Iz=EI / E, J=2 * EI / E)
+    material = Material(E=E, nu=0.3, density=mass_per_length / section.area)
+
+    ne = int(elements_per_span)
+    x = [0.0]
+    support_nodes = [0]
+    for span in spans:
+        x.extend(x[-1] + span * np.arange(1, ne + 1) / ne)
+        support_nodes.append(len(x) - 1)
+    x = np.array(x)
+    n = len(x)
+    xyz = np.column_stack([x, np.zeros(n), np.zeros(n)])
+    names = tuple(f"N{i}" for i in range(n))
+    node_sets = {"deck": tuple(range(n))}
+    for k in range(len(spans)):
+        node_sets[f"span{k + 1}_mid"] = (support_nodes[k] + ne // 2,)
+    supports = tuple(
+        Support(
+            name=f"support{k}",
+            node=node,
+            x=FIXED if k == 0 else FREE,
+            y=FREE if planar else FIXED,
+            z=vertical,
+            rx=FREE if planar else FIXED,
+        )
+        for k, node in enumerate(support_nodes)
+    )
+    restraints = (
+        np.array([[i, d] for i in range(n) for d in (1, 3, 5)], int) if planar else np.zeros((0, 2), int)
+    )
+    return BridgeModel(
+        name=name,
+        node_names=names,
+        node_xyz=xyz,
+        materials={"beam": material},
+        beam_sections={"beam": section},
+        shell_sections={},
+        beam_nodes=np.column_stack([np.arange(n - 1), np.arange(1, n)]),
+        beam_section=("beam",) * (n - 1),
+        beam_offsets=np.zeros((n - 1, 2, 3)),
+        beam_orientation=np.tile([0.0, 0.0, 1.0], (n - 1, 1)),
+        beam_names=tuple(f"B{i}" for i in range(n - 1)),
+        shell_nodes=np.zeros((0, 4), int),
+        shell_section=(),
+        shell_names=(),
+        lumped_mass_nodes=np.zeros(0, int),
+        lumped_mass_values=np.zeros(0),
+        supports=supports,
+        node_sets=node_sets,
+        restraints=restraints,
+    )
+
+
+def simply_supported_frequency_hz(n: int, span: float, EI: float, mass_per_length: float) -> float:
+    """f_n = (n^2 pi / 2 L^2) sqrt(EI / m) [Hz] (REFERENCES.md, closed forms)."""
+    return n**2 * math.pi / (2 * span**2) * math.sqrt(EI / mass_per_length)

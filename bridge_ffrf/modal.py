@@ -1,0 +1,204 @@
+"""``ModalBridge``: the reduced bridge that the time-domain engines consume.
+
+Everything downstream (Exudyn body, reference engine, wheel-load distribution,
+reaction recovery) works from this object alone; it saves to and loads from one
+``.npz`` file without loss.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+_ARRAYS = (
+    "node_xyz",
+    "frequencies_hz",
+    "mode_shapes",
+    "damping_ratios",
+    "reaction_modal",
+    "reaction_static",
+    "reaction_direct_node",
+    "gravity_modal_force",
+    "deck_shells",
+    "deck_line",
+    "mass_per_node",
+)
+
+
+@dataclass(frozen=True, eq=False)
+class ModalBridge:
+    """Mass-normalised modal model of a bridge.
+
+    Attributes
+    ----------
+    name : str
+        The FE model's name.
+    node_names : tuple of str
+        One name per FE node (``"Node11"``, ``"N3"``, ...).
+    node_sets : dict
+        Named node sets of the FE model (``"V1"``, ``"deck"``, girder lines, ...).
+    node_xyz : (n_nodes, 3) array
+        Node coordinates [m].
+    frequencies_hz : (n_modes,) array
+        Natural frequencies [Hz], ascending.
+    mode_shapes : (n_nodes, 6, n_modes) array
+        Mass-normalised mode shapes: translations [m / sqrt(kg)] and rotations
+        [rad / sqrt(kg)] of every node. ``q`` in [sqrt(kg) m] gives ``u = Phi @ q``.
+    damping_ratios : (n_modes,) array
+        Modal damping ratios of the Rayleigh damping [-].
+    rayleigh : (float, float)
+        ``C = alpha M + beta K``: alpha [1/s], beta [s].
+    bearing_names : tuple of str
+        Names of the bearings, in the order of the reaction arrays.
+    reaction_modal : (n_bearings, 3, n_modes) array
+        Force each bearing exerts on the bridge per unit modal coordinate [N / (sqrt(kg) m)].
+    reaction_static : (n_bearings, 3) array
+        Bearing forces under the bridge's self-weight from the full static solution [N].
+    reaction_direct_node : (n_bearings, 3) int array
+        For a fixed bearing direction, the node whose load along that axis passes
+        straight into that reaction (-1 for springs and free directions).
+    gravity_modal_force : (n_modes,) array
+        ``Phi^T f_gravity`` [N / sqrt(kg) ...]: self-weight as a modal force.
+    deck_shells : (n_shells, 4) int array
+        Deck plate connectivity for wheel-load distribution (empty for a beam bridge).
+    deck_line : (n,) int array
+        Ordered deck-line nodes of a beam bridge (empty for a plate deck).
+    mass_per_node : (n_nodes, 3) array
+        Diagonal translational mass [kg] per node (labels, participation).
+    metadata : dict
+        Reduction settings, model fingerprint, versions.
+    """
+
+    name: str
+    node_names: tuple[str, ...]
+    node_sets: dict[str, tuple[int, ...]]
+    node_xyz: np.ndarray
+    frequencies_hz: np.ndarray
+    mode_shapes: np.ndarray
+    damping_ratios: np.ndarray
+    rayleigh: tuple[float, float]
+    bearing_names: tuple[str, ...]
+    reaction_modal: np.ndarray
+    reaction_static: np.ndarray
+    reaction_direct_node: np.ndarray
+    gravity_modal_force: np.ndarray
+    deck_shells: np.ndarray
+    deck_line: np.ndarray
+    mass_per_node: np.ndarray
+    metadata: dict[str, Any]
+
+    def __post_init__(self) -> None:
+        for name in _ARRAYS:
+            arr = np.array(getattr(self, name))
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def n_modes(self) -> int:
+        return len(self.frequencies_hz)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Circular natural frequencies [rad/s]."""
+        return 2 * np.pi * self.frequencies_hz
+
+    @property
+    def modal_damping(self) -> np.ndarray:
+        """Diagonal of the modal damping matrix, 2 zeta_i omega_i [1/s]."""
+        return 2 * self.damping_ratios * self.omega
+
+    def node_index(self, name: str) -> int:
+        """Index of a node by name or one-node set; raises with suggestions."""
+        if name in self.node_names:
+            return self.node_names.index(name)
+        if name in self.node_sets and len(self.node_sets[name]) == 1:
+            return self.node_sets[name][0]
+        valid = list(self.node_names) + [k for k, v in self.node_sets.items() if len(v) == 1]
+        close = difflib.get_close_matches(name, valid, n=5)
+        hint = f"; did you mean {close}?" if close else ""
+        raise ValueError(f"unknown node name {name!r}{hint}")
+
+    def bearing_index(self, name: str) -> int:
+        if name in self.bearing_names:
+            return self.bearing_names.index(name)
+        close = difflib.get_close_matches(name, self.bearing_names, n=5)
+        raise ValueError(
+            f"unknown bearing name {name!r}; valid: {list(self.bearing_names)}"
+            + (f"; did you mean {close}?" if close else "")
+        )
+
+    def reactions(self, q: np.ndarray, nodal_forces: np.ndarray | None = None) -> np.ndarray:
+        """Force each bearing exerts on the bridge [N], shape (n_bearings, 3[, n_times]).
+
+        Parameters
+        ----------
+        q : (n_modes,) or (n_modes, n_times) array
+            Modal coordinates [sqrt(kg) m].
+        nodal_forces : (n_nodes, 3) or (n_nodes, 3, n_times) array, optional
+            External nodal forces [N] at the same instants. For a fixed bearing direction
+            the load applied at the restrained DOF goes straight into the reaction
+            (``R = K Phi q - f_d``); springs see loads only through ``q``.
+        """
+        q = np.asarray(q, float)
+        out = np.tensordot(self.reaction_modal, q, axes=([2], [0]))
+        if nodal_forces is not None:
+            f = np.asarray(nodal_forces, float)
+            if f.shape[:2] != (len(self.node_names), 3):
+                raise ValueError(
+                    f"nodal_forces must have shape (n_nodes={len(self.node_names)}, 3, ...), got {f.shape}"
+                )
+            for b, a in zip(*np.nonzero(self.reaction_direct_node >= 0), strict=False):
+                out[b, a] -= f[self.reaction_direct_node[b, a], a]
+        return out
+
+    def truncated(self, n_modes: int) -> ModalBridge:
+        """The same bridge keeping only the first ``n_modes`` modes."""
+        if not 1 <= n_modes <= self.n_modes:
+            raise ValueError(f"n_modes must lie in 1..{self.n_modes}, got {n_modes!r}")
+        return dataclasses.replace(
+            self,
+            frequencies_hz=self.frequencies_hz[:n_modes],
+            mode_shapes=self.mode_shapes[..., :n_modes],
+            damping_ratios=self.damping_ratios[:n_modes],
+            reaction_modal=self.reaction_modal[..., :n_modes],
+            gravity_modal_force=self.gravity_modal_force[:n_modes],
+            metadata={**self.metadata, "n_modes": n_modes},
+        )
+
+    # ------------------------------------------------------------------ persistence
+    def save(self, path: str | Path) -> Path:
+        """Write to one ``.npz`` file (written to a temporary name, then renamed)."""
+        path = Path(path)
+        meta = {
+            "name": self.name,
+            "node_names": list(self.node_names),
+            "node_sets": {k: list(v) for k, v in self.node_sets.items()},
+            "rayleigh": list(self.rayleigh),
+            "bearing_names": list(self.bearing_names),
+            "metadata": self.metadata,
+        }
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, meta=np.array(json.dumps(meta)), **{k: getattr(self, k) for k in _ARRAYS})
+        tmp.replace(path)
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> ModalBridge:
+        with np.load(Path(path), allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            arrays = {k: data[k] for k in _ARRAYS}
+        return cls(
+            name=meta["name"],
+            node_names=tuple(meta["node_names"]),
+            node_sets={k: tuple(v) for k, v in meta["node_sets"].items()},
+            rayleigh=tuple(meta["rayleigh"]),
+            bearing_names=tuple(meta["bearing_names"]),
+            metadata=meta["metadata"],
+            **arrays,
+        )

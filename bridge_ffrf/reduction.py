@@ -1,0 +1,284 @@
+"""``reduce_bridge``: Guyan condensation, eigen-analysis, Rayleigh damping, reactions.
+
+Pipeline (paper, Sec. 2, steps 1-4): assemble K and M; condense the rotational DOFs
+onto the translational masters (Guyan 1965) or keep the full model; solve the
+eigenproblem by sparse shift-invert Lanczos (ARPACK) from a fixed start vector; make
+mode signs deterministic; build Rayleigh damping from two target ratios; precompute
+the maps from modal coordinates to bearing reactions. Results are cached on disk,
+keyed by the model's content and the reduction settings.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .assembly import CONSTRAINT, SPRING, SystemMatrices, assemble, bearing_reactions, solve_static
+from .modal import ModalBridge
+from .model import BridgeModel
+
+#: Bump when the reduction's numerics change, so that stale cache entries are not used.
+REDUCTION_VERSION = 1
+_SHIFT = -1.0  # [rad^2/s^2]: below every eigenvalue, so K - shift*M is positive definite
+
+
+def default_cache_dir() -> Path:
+    """``$VBI_CACHE_DIR`` if set, else ``~/.cache/vbi``."""
+    return Path(os.environ.get("VBI_CACHE_DIR", Path.home() / ".cache" / "vbi"))
+
+
+def _guyan(Kf: sp.csr_matrix, Mf: sp.csr_matrix, masters: np.ndarray, slaves: np.ndarray):
+    """Condensed K, M (dense) and the map X with u_slaves = X @ u_masters."""
+    Kss = Kf[slaves][:, slaves].tocsc()
+    Ksm = Kf[slaves][:, masters].toarray()
+    try:
+        lu = spla.splu(Kss)
+    except RuntimeError as err:
+        raise ValueError("Guyan reduction: the slave (rotational) stiffness is singular") from err
+    X = -lu.solve(Ksm)
+    Kmm = Kf[masters][:, masters].toarray()
+    Kr = Kmm + Ksm.T @ X
+    Mmm = Mf[masters][:, masters].toarray()
+    Mms = Mf[masters][:, slaves]
+    Mss = Mf[slaves][:, slaves]
+    MmsX = np.asarray(Mms @ X)
+    Mr = Mmm + MmsX + MmsX.T + X.T @ np.asarray(Mss @ X)
+    return 0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T), X
+
+
+def _eigen(K, M, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
+    n = K.shape[0]
+    v0 = np.random.default_rng(20240611).standard_normal(n)  # fixed start: reproducible
+    if sp.issparse(K):
+        lu = spla.splu((K - _SHIFT * M).tocsc())
+        op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
+    else:
+        factor = sla.cho_factor(K - _SHIFT * M)
+        op = spla.LinearOperator((n, n), matvec=lambda b: sla.cho_solve(factor, b), dtype=float)
+    lam, vec = spla.eigsh(K, k=n_modes, M=M, sigma=_SHIFT, which="LM", v0=v0, OPinv=op, tol=1e-12)
+    order = np.argsort(lam)
+    return lam[order], vec[:, order]
+
+
+def _sign_normalise(phi: np.ndarray) -> np.ndarray:
+    """Make the first entry with |phi| >= 0.1 max|phi| positive, mode by mode."""
+    out = phi.copy()
+    for j in range(phi.shape[1]):
+        col = phi[:, j]
+        first = np.argmax(np.abs(col) >= 0.1 * np.abs(col).max())
+        if col[first] < 0:
+            out[:, j] = -col
+    return out
+
+
+def rayleigh_coefficients(f1: float, f2: float, zeta1: float, zeta2: float) -> tuple[float, float]:
+    """alpha [1/s], beta [s] of C = alpha M + beta K giving zeta1 at f1 and zeta2 at f2 [Hz]."""
+    w1, w2 = 2 * np.pi * f1, 2 * np.pi * f2
+    A = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
+    alpha, beta = np.linalg.solve(A, [zeta1, zeta2])
+    return float(alpha), float(beta)
+
+
+def vertical_share(mode_shapes: np.ndarray, mass_per_node: np.ndarray) -> np.ndarray:
+    """Share of each mode's kinetic energy in vertical translation [-], shape (n_modes,)."""
+    energy = np.einsum("nd,ndm->dm", mass_per_node, mode_shapes[:, :3, :] ** 2)
+    return energy[2] / energy.sum(axis=0)
+
+
+def _damping_anchor_modes(
+    damping_modes: str | Sequence[int], shapes: np.ndarray, masses: np.ndarray
+) -> tuple[int, int]:
+    if isinstance(damping_modes, str):
+        if damping_modes != "vertical":
+            raise ValueError(
+                f"damping_modes must be 'vertical' or two 1-based mode numbers, got {damping_modes!r}"
+            )
+        idx = np.nonzero(vertical_share(shapes, masses) > 0.5)[0]
+        if len(idx) < 2:
+            raise ValueError(
+                f"damping_modes='vertical': only {len(idx)} of the {shapes.shape[2]} modes computed are "
+                "vertically dominated; Rayleigh damping needs two (raise n_modes or name two modes)"
+            )
+        return int(idx[0]), int(idx[1])
+    modes = tuple(int(m) for m in damping_modes)
+    if len(modes) != 2 or not all(1 <= m <= shapes.shape[2] for m in modes) or modes[0] == modes[1]:
+        raise ValueError(
+            f"damping_modes must be two distinct mode numbers in 1..{shapes.shape[2]}, got {damping_modes!r}"
+        )
+    return modes[0] - 1, modes[1] - 1
+
+
+def _reaction_maps(model: BridgeModel, system: SystemMatrices, phi_full: np.ndarray):
+    names = tuple(s.name for s in model.supports)
+    n_modes = phi_full.shape[1]
+    modal = np.zeros((len(names), 3, n_modes))
+    direct = -np.ones((len(names), 3), dtype=int)
+    K_phi = None
+    for row in system.bearing_rows:
+        if row.axis > 2:
+            continue  # rotational springs and fixities: no force reaction reported
+        b = names.index(row.support)
+        if row.kind == SPRING:
+            modal[b, row.axis] = row.vector @ phi_full
+        elif row.kind == CONSTRAINT:
+            if K_phi is None:
+                K_phi = system.K @ phi_full
+            modal[b, row.axis] = K_phi[row.dof]
+            direct[b, row.axis] = row.dof // 6
+    return names, modal, direct
+
+
+def _cache_key(model: BridgeModel, settings: dict) -> str:
+    text = json.dumps(
+        {"model": model.fingerprint(), "settings": settings, "v": REDUCTION_VERSION}, sort_keys=True
+    )
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def reduce_bridge(
+    model: BridgeModel,
+    n_modes: int = 120,
+    guyan: bool = True,
+    damping_ratios: tuple[float, float] = (0.007, 0.007),
+    damping_modes: str | Sequence[int] = "vertical",
+    cache: bool = True,
+    cache_dir: str | Path | None = None,
+) -> ModalBridge:
+    """Modal model of a bridge.
+
+    Parameters
+    ----------
+    model : BridgeModel
+        The FE bridge.
+    n_modes : int
+        Number of modes kept (lowest first).
+    guyan : bool
+        Condense the rotational DOFs onto the translations (the paper's approach);
+        ``False`` solves the full 6-DOF/node model.
+    damping_ratios : (float, float)
+        Rayleigh damping ratios [-] at the two anchor modes (paper: 0.7 % for both).
+    damping_modes : "vertical" or (int, int)
+        Anchor modes of the Rayleigh damping. ``"vertical"`` (default) takes the first
+        two modes whose kinetic energy is mostly vertical: the paper's modes 1 and 2 are
+        the first bending and torsion modes (Fig. 5), while elastomeric bearings add
+        horizontal sway modes near 0.2 Hz below them. Two 1-based numbers pick modes
+        explicitly.
+    cache : bool
+        Read and write the on-disk cache.
+    cache_dir : path, optional
+        Cache folder; default ``default_cache_dir()``.
+
+    Returns
+    -------
+    ModalBridge
+    """
+    if not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
+        raise ValueError(f"n_modes must be a positive integer, got {n_modes!r}")
+    if len(damping_ratios) != 2 or not all(0 <= z < 1 for z in damping_ratios):
+        raise ValueError(f"damping_ratios must be two ratios in [0, 1), got {damping_ratios!r}")
+    settings = {
+        "n_modes": int(n_modes),
+        "guyan": bool(guyan),
+        "damping_ratios": [float(z) for z in damping_ratios],
+        "damping_modes": damping_modes if isinstance(damping_modes, str) else [int(m) for m in damping_modes],
+    }
+    path = None
+    if cache:
+        folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+        path = folder / f"modal-{_cache_key(model, settings)}.npz"
+        if path.exists():
+            return ModalBridge.load(path)
+
+    system = assemble(model)
+    T = system.T
+    Kf = (T.T @ system.K @ T).tocsr()
+    Mf = (T.T @ system.M @ T).tocsr()
+    translational = (system.free_dofs % 6) < 3
+    n_dof = int(translational.sum()) if guyan else Kf.shape[0]
+    if n_modes >= n_dof:
+        raise ValueError(
+            f"n_modes={n_modes} is not below the number of {'master ' if guyan else ''}DOFs ({n_dof})"
+        )
+    if guyan:
+        masters = np.nonzero(translational)[0]
+        slaves = np.nonzero(~translational)[0]
+        Kr, Mr, X = _guyan(Kf, Mf, masters, slaves)
+        lam, vec = _eigen(Kr, Mr, n_modes)
+        phi_free = np.zeros((Kf.shape[0], n_modes))
+        phi_free[masters] = vec
+        phi_free[slaves] = X @ vec
+    else:
+        lam, phi_free = _eigen(Kf, Mf, n_modes)
+    if lam[0] <= 0:
+        raise ValueError(f"the bridge has a mechanism (eigenvalue {lam[0]:.3g}); check its supports")
+    phi_full = T @ phi_free
+    # exact mass normalisation in the full model (Guyan's condensed M equals T^T M T)
+    phi_full /= np.sqrt(np.einsum("im,im->m", phi_full, system.M @ phi_full))
+    phi_full = _sign_normalise(phi_full)
+    n_nodes = model.n_nodes
+    shapes = phi_full.reshape(n_nodes, 6, n_modes)
+    masses = system.M.diagonal().reshape(n_nodes, 6)[:, :3].copy()
+    freqs = np.sqrt(lam) / (2 * np.pi)
+
+    i1, i2 = _damping_anchor_modes(damping_modes, shapes, masses)
+    alpha, beta = rayleigh_coefficients(freqs[i1], freqs[i2], *damping_ratios)
+    omega = 2 * np.pi * freqs
+    zeta = alpha / (2 * omega) + beta * omega / 2
+
+    f_gravity = system.gravity_load(model.gravity)
+    u_static = solve_static(system, f_gravity)
+    static = bearing_reactions(system, u_static, f_gravity)
+    names, r_modal, r_direct = _reaction_maps(model, system, phi_full)
+    r_static = np.array([[static.get((nm, a), 0.0) for a in range(3)] for nm in names])
+
+    if len(model.shell_nodes):
+        deck_shells, deck_line = np.array(model.shell_nodes), np.zeros(0, int)
+    else:
+        deck_shells = np.zeros((0, 4), int)
+        deck_line = np.array(model.node_sets.get("deck", ()), int)
+
+    metadata = {
+        **settings,
+        "damping_anchor_modes": [i1 + 1, i2 + 1],
+        "model_fingerprint": model.fingerprint(),
+        "reduction_version": REDUCTION_VERSION,
+        "numpy": np.__version__,
+        "scipy": _scipy_version(),
+    }
+    modal = ModalBridge(
+        name=model.name,
+        node_names=model.node_names,
+        node_sets=dict(model.node_sets),
+        node_xyz=model.node_xyz,
+        frequencies_hz=freqs,
+        mode_shapes=shapes,
+        damping_ratios=zeta,
+        rayleigh=(alpha, beta),
+        bearing_names=names,
+        reaction_modal=r_modal,
+        reaction_static=r_static,
+        reaction_direct_node=r_direct,
+        gravity_modal_force=phi_full.T @ f_gravity,
+        deck_shells=deck_shells,
+        deck_line=deck_line,
+        mass_per_node=masses,
+        metadata=metadata,
+    )
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        modal.save(path)
+    return modal
+
+
+def _scipy_version() -> str:
+    import scipy
+
+    return scipy.__version__
