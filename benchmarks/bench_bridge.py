@@ -29,9 +29,7 @@ def main() -> None:
                 builds.append(t1 - t0)
                 reduces.append(t2 - t1)
             b, r = statistics.median(builds), statistics.median(reduces)
-            print(
-                f"{bearings + '-' + section:<18}{b:>10.3f}{r:>12.3f}{b + r:>11.3f}{(b + r) / BUDGET_S:>10.2f}"
-            )
+            print(f"{bearings + '-' + section:<18}{b:>10.3f}{r:>12.3f}{b + r:>11.3f}{(b + r) / BUDGET_S:>10.2f}")
 
 
 if __name__ == "__main__":

@@ -166,9 +166,7 @@ def assemble(model: BridgeModel) -> SystemMatrices:
         node = dof // 6
         for j in np.nonzero(coeff)[0]:
             if 6 * node + j in dependent:
-                raise ValueError(
-                    f"node {model.node_names[node]!r}: two fixed bearing directions depend on each other"
-                )
+                raise ValueError(f"node {model.node_names[node]!r}: two fixed bearing directions depend on each other")
     free = np.array(sorted(set(range(n)) - removed), dtype=int)
     position = -np.ones(n, dtype=int)
     position[free] = np.arange(len(free))

@@ -60,9 +60,7 @@ def beam_bridge(
     _positive("beam_bridge", "EI", EI)
     _positive("beam_bridge", "mass_per_length", mass_per_length)
     if int(elements_per_span) != elements_per_span or elements_per_span < 2 or elements_per_span % 2:
-        raise ValueError(
-            f"beam_bridge: elements_per_span must be an even integer >= 2, got {elements_per_span!r}"
-        )
+        raise ValueError(f"beam_bridge: elements_per_span must be an even integer >= 2, got {elements_per_span!r}")
     if isinstance(bearings, str):
         if bearings != "pin":
             raise ValueError(f"beam_bridge: bearings must be 'pin' or a stiffness [N/m], got {bearings!r}")
@@ -101,9 +99,7 @@ def beam_bridge(
         )
         for k, node in enumerate(support_nodes)
     )
-    restraints = (
-        np.array([[i, d] for i in range(n) for d in (1, 3, 5)], int) if planar else np.zeros((0, 2), int)
-    )
+    restraints = np.array([[i, d] for i in range(n) for d in (1, 3, 5)], int) if planar else np.zeros((0, 2), int)
     return BridgeModel(
         name=name,
         node_names=names,

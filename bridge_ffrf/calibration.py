@@ -55,8 +55,7 @@ def to_markdown(rows: list[dict]) -> str:
     lines = [
         "# Calibration scan of the undetermined stiffness parameters",
         "",
-        "Command: `python -m bridge_ffrf.calibration --out docs/calibration.md` "
-        "(section WO, 120 modes, Guyan).",
+        "Command: `python -m bridge_ffrf.calibration --out docs/calibration.md` (section WO, 120 modes, Guyan).",
         f"Paper: first symmetric bending (its mode 3, bending+torsion) {PAPER_MODE3_HZ} Hz; "
         f"deck bending near 18 Hz around mode 19; mode 120 at {PAPER_MODE120_HZ['WO']} Hz.",
         "",

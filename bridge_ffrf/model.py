@@ -114,9 +114,7 @@ class BeamSection:
             if getattr(self, name) is not None:
                 _positive("BeamSection", name, getattr(self, name))
         if self.extra_mass_per_length < 0:
-            raise ValueError(
-                f"BeamSection.extra_mass_per_length must be >= 0, got {self.extra_mass_per_length!r}"
-            )
+            raise ValueError(f"BeamSection.extra_mass_per_length must be >= 0, got {self.extra_mass_per_length!r}")
 
 
 @dataclass(frozen=True)
@@ -159,8 +157,7 @@ class Support:
             if isinstance(value, str):
                 if value not in (FIXED, FREE):
                     raise ValueError(
-                        f"Support {self.name!r}: {axis} must be a stiffness [N/m], 'fixed' or "
-                        f"'free', got {value!r}"
+                        f"Support {self.name!r}: {axis} must be a stiffness [N/m], 'fixed' or 'free', got {value!r}"
                     )
             elif not (math.isfinite(value) and value > 0):
                 raise ValueError(f"Support {self.name!r}: stiffness {axis} must be positive, got {value!r}")
@@ -287,8 +284,7 @@ class BridgeModel:
         for sec_name, sec in list(self.beam_sections.items()) + list(self.shell_sections.items()):
             if sec.material not in self.materials:
                 raise ValueError(
-                    f"section {sec_name!r} uses unknown material {sec.material!r}; "
-                    f"known: {sorted(self.materials)}"
+                    f"section {sec_name!r} uses unknown material {sec.material!r}; known: {sorted(self.materials)}"
                 )
         names = [s.name for s in self.supports]
         if len(set(names)) != len(names):

@@ -156,9 +156,7 @@ def write_modes_report(modals: dict[str, ModalBridge], out_dir, modes=None) -> l
         w = csv.writer(fh)
         w.writerow(["variant", "mode", "frequency_hz", "damping_ratio", "label"])
         for name, m in modals.items():
-            for k, (f, z, lab) in enumerate(
-                zip(m.frequencies_hz, m.damping_ratios, label_modes(m), strict=False)
-            ):
+            for k, (f, z, lab) in enumerate(zip(m.frequencies_hz, m.damping_ratios, label_modes(m), strict=False)):
                 w.writerow([name, k + 1, f"{f:.6f}", f"{z:.6f}", lab])
     written.append(out / "frequencies.csv")
     (out / "frequencies.md").write_text(frequency_table(modals))

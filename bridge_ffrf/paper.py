@@ -77,9 +77,7 @@ def paper_bridge(
     a = assumptions
     ys = np.asarray(a.deck_y, float)
     if len(ys) != 7 or not np.all(np.diff(ys) > 0) or not np.isclose(ys[-1] - ys[0], WIDTH):
-        raise ValueError(
-            f"assumptions.deck_y must be 7 increasing positions spanning {WIDTH} m, got {a.deck_y}"
-        )
+        raise ValueError(f"assumptions.deck_y must be 7 increasing positions spanning {WIDTH} m, got {a.deck_y}")
     nj = len(ys)
     xs = np.linspace(0.0, 2 * SPAN, N_ALONG)
 

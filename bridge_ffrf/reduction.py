@@ -98,9 +98,7 @@ def _damping_anchor_modes(
 ) -> tuple[int, int]:
     if isinstance(damping_modes, str):
         if damping_modes != "vertical":
-            raise ValueError(
-                f"damping_modes must be 'vertical' or two 1-based mode numbers, got {damping_modes!r}"
-            )
+            raise ValueError(f"damping_modes must be 'vertical' or two 1-based mode numbers, got {damping_modes!r}")
         idx = np.nonzero(vertical_share(shapes, masses) > 0.5)[0]
         if len(idx) < 2:
             raise ValueError(
@@ -137,9 +135,7 @@ def _reaction_maps(model: BridgeModel, system: SystemMatrices, phi_full: np.ndar
 
 
 def _cache_key(model: BridgeModel, settings: dict) -> str:
-    text = json.dumps(
-        {"model": model.fingerprint(), "settings": settings, "v": REDUCTION_VERSION}, sort_keys=True
-    )
+    text = json.dumps({"model": model.fingerprint(), "settings": settings, "v": REDUCTION_VERSION}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
@@ -204,9 +200,7 @@ def reduce_bridge(
     translational = (system.free_dofs % 6) < 3
     n_dof = int(translational.sum()) if guyan else Kf.shape[0]
     if n_modes >= n_dof:
-        raise ValueError(
-            f"n_modes={n_modes} is not below the number of {'master ' if guyan else ''}DOFs ({n_dof})"
-        )
+        raise ValueError(f"n_modes={n_modes} is not below the number of {'master ' if guyan else ''}DOFs ({n_dof})")
     if guyan:
         masters = np.nonzero(translational)[0]
         slaves = np.nonzero(~translational)[0]

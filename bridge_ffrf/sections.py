@@ -19,9 +19,7 @@ class SectionProperties:
     depth: float
 
 
-def i_section(
-    web_h: float, web_t: float, top_w: float, top_t: float, bot_w: float, bot_t: float
-) -> SectionProperties:
+def i_section(web_h: float, web_t: float, top_w: float, top_t: float, bot_w: float, bot_t: float) -> SectionProperties:
     """Welded I-section (web between the flanges); Iy for bending about the horizontal axis."""
     parts = [  # (area, centroid depth from top, own I about horizontal axis, own I vertical)
         (top_w * top_t, top_t / 2, top_w * top_t**3 / 12, top_t * top_w**3 / 12),

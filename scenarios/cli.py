@@ -43,6 +43,48 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_road(args: argparse.Namespace) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .road import Road
+    from .road_plots import plot_profile, plot_road_psd
+
+    if args.iso_class:
+        road = Road.iso8608(args.iso_class, seed=args.seed)
+    else:
+        road = Road.paper(seed=args.seed, bumps=not args.no_bumps)
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    ax = plot_road_psd(road)
+    ax.set_title(f"road roughness PSD ({road.description['generator']}, seed {args.seed})")
+    ax.figure.tight_layout()
+    ax.figure.savefig(out / "road_psd.png", dpi=110)
+    plt.close(ax.figure)
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5))
+    plot_profile(road, ax=axes[0])
+    plot_profile(road, ax=axes[1], x_range=(-2.0, 2.0))
+    axes[1].set_title("around the A1 joint")
+    fig.tight_layout()
+    fig.savefig(out / "road_profile.png", dpi=110)
+    plt.close(fig)
+    with open(out / "road.csv", "w") as fh:
+        fh.write("x,left,right\n")
+        for xi, zl, zr in zip(road.x, road.elevation(road.x, "left"), road.elevation(road.x, "right"), strict=True):
+            fh.write(f"{xi:.4f},{zl:.9e},{zr:.9e}\n")
+    sigma = road.elevation_grid.std(axis=1)
+    target = road.description.get("variance_target", 0.0) ** 0.5
+    print(
+        f"road {road.description['generator']} seed {args.seed}: x {road.x_range} m, "
+        f"sigma left {1e3 * sigma[0]:.3f} mm, right {1e3 * sigma[1]:.3f} mm (target {1e3 * target:.3f} mm)"
+    )
+    for name in ("road_psd.png", "road_profile.png", "road.csv"):
+        print(f"wrote {out / name}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="vbi", description="Vehicle-bridge interaction on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -53,6 +95,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-cache", action="store_true", help="neither read nor write the modal cache")
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "modes")
     p.set_defaults(func=_cmd_modes)
+    p = sub.add_parser("road", help="a road profile, its PSD against the target (Fig. 6), saved as CSV")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--iso-class", choices=list("ABCDEFGH"), help="ISO 8608 class instead of the paper PSD")
+    p.add_argument("--no-bumps", action="store_true", help="leave out the A1-joint bumps")
+    p.add_argument("--out", type=Path, default=Path("vbi-output") / "road")
+    p.set_defaults(func=_cmd_road)
     return parser
 
 

@@ -117,9 +117,7 @@ def plate_model(n: int, a: float = 2.0, t: float = 0.02):
     g = np.linspace(0, a, n + 1)
     xyz = np.array([[x, y, 0.0] for y in g for x in g])
     idx = lambda i, j: j * (n + 1) + i  # noqa: E731
-    shells = [
-        [idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)] for j in range(n) for i in range(n)
-    ]
+    shells = [[idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)] for j in range(n) for i in range(n)]
     restraints = []
     for j in range(n + 1):
         for i in range(n + 1):

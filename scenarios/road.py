@@ -1,0 +1,344 @@
+"""The road the wheels see: two wheel-track profiles on a longitudinal grid, plus bumps.
+
+x is the bridge coordinate [m] (0 at the A1 expansion joint, increasing towards A2);
+elevations are upward positive [m]. The random profile lives on a uniform grid with its
+exact slopes and is read by C1 cubic Hermite interpolation, so elevation and slope are
+consistent; bumps are evaluated analytically on top, so their geometry is exact.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline
+
+from .roughness import (
+    DEFAULT_BAND,
+    DEFAULT_COMPONENTS,
+    sample_components,
+    synthesize_grid,
+)
+from .roughness import psd as make_psd
+
+TRACK_NAMES = ("left", "right")
+BUMP_SHAPES = ("haversine", "half-sine", "trapezoid", "step")
+PAPER_TREAD = 1.86  # [m] Table 3: distance between the wheel tracks
+
+
+@dataclass(frozen=True)
+class Bump:
+    """A bump on one wheel track (or both), superposed on the profile.
+
+    Parameters
+    ----------
+    position : float
+        Bridge coordinate where the bump starts [m].
+    height : float
+        Peak height [m], >= 0 (a dip is not a bump).
+    length : float
+        Length along the road [m], > 0.
+    shape : str
+        ``"haversine"`` h/2 (1 - cos 2 pi s / L) (default; smooth), ``"half-sine"``
+        h sin(pi s / L), ``"trapezoid"`` (linear ramps of ``ramp`` each side),
+        ``"step"`` (h over the whole length; its slope is a Dirac at the edges and is
+        reported as 0).
+    track : str
+        ``"left"``, ``"right"`` or ``"both"``.
+    ramp : float, optional
+        Ramp length of a trapezoid [m]; default L / 4.
+    """
+
+    position: float
+    height: float
+    length: float
+    shape: str = "haversine"
+    track: str = "both"
+    ramp: float | None = None
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.position):
+            raise ValueError(f"Bump.position must be finite, got {self.position!r}")
+        if not (math.isfinite(self.height) and self.height >= 0):
+            raise ValueError(f"Bump.height must be >= 0 [m], got {self.height!r}")
+        if not (math.isfinite(self.length) and self.length > 0):
+            raise ValueError(f"Bump.length must be positive [m], got {self.length!r}")
+        if self.shape not in BUMP_SHAPES:
+            raise ValueError(f"unknown Bump.shape {self.shape!r}; valid: {BUMP_SHAPES}")
+        if self.track not in TRACK_NAMES + ("both",):
+            raise ValueError(f"unknown Bump.track {self.track!r}; valid: left, right, both")
+        if self.ramp is not None and not 0 < self.ramp <= self.length / 2:
+            raise ValueError(f"Bump.ramp must lie in (0, length/2], got {self.ramp!r}")
+
+    def applies_to(self, track: str) -> bool:
+        return self.track in (track, "both")
+
+    def evaluate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Elevation [m] and slope [-] of the bump at x [m]."""
+        s = np.asarray(x, float) - self.position
+        L, h = self.length, self.height
+        inside = (s >= 0) & (s <= L)
+        z = np.zeros_like(s)
+        dz = np.zeros_like(s)
+        si = s[inside]
+        if self.shape == "haversine":
+            z[inside] = 0.5 * h * (1 - np.cos(2 * np.pi * si / L))
+            dz[inside] = 0.5 * h * 2 * np.pi / L * np.sin(2 * np.pi * si / L)
+        elif self.shape == "half-sine":
+            z[inside] = h * np.sin(np.pi * si / L)
+            dz[inside] = h * np.pi / L * np.cos(np.pi * si / L)
+        elif self.shape == "trapezoid":
+            r = self.ramp if self.ramp is not None else L / 4
+            up, down = si < r, si > L - r
+            zi = np.full_like(si, h)
+            zi[up] = h * si[up] / r
+            zi[down] = h * (L - si[down]) / r
+            di = np.zeros_like(si)
+            di[up] = h / r
+            di[down] = -h / r
+            z[inside], dz[inside] = zi, di
+        else:  # step
+            z[inside] = h
+        return z, dz
+
+
+def paper_bumps(joint: float = 0.0) -> tuple[Bump, Bump]:
+    """The A1-joint bumps measured in the paper (Sec. 3.3): 16 mm x 780 mm on the left
+    wheel path, 14 mm x 780 mm on the right. The shape is not given: haversine; centred
+    on the joint at x = ``joint`` (our assumption)."""
+    return (
+        Bump(position=joint - 0.39, height=0.016, length=0.78, track="left"),
+        Bump(position=joint - 0.39, height=0.014, length=0.78, track="right"),
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class Road:
+    """Left and right wheel-track profiles on a uniform grid, plus bumps.
+
+    Attributes
+    ----------
+    x0, dx : float
+        First grid point and spacing [m]; the grid covers x0 .. x0 + (n - 1) dx.
+    elevation_grid, slope_grid : (2, n) arrays
+        Random (or measured) profile of the left and right tracks [m] and its slope [-].
+    bumps : tuple of Bump
+        Superposed analytically.
+    description : dict
+        How the profile was made (generator, parameters, seed): for reproduction.
+    """
+
+    x0: float
+    dx: float
+    elevation_grid: np.ndarray
+    slope_grid: np.ndarray
+    bumps: tuple[Bump, ...] = ()
+    description: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        e = np.array(self.elevation_grid, float)
+        s = np.array(self.slope_grid, float)
+        if e.ndim != 2 or e.shape[0] != 2 or e.shape[1] < 2 or s.shape != e.shape:
+            raise ValueError(f"Road grids must have shape (2, n >= 2), got {e.shape} and {s.shape}")
+        if not (np.all(np.isfinite(e)) and np.all(np.isfinite(s))):
+            raise ValueError("Road grids contain non-finite values")
+        if not (math.isfinite(self.dx) and self.dx > 0):
+            raise ValueError(f"Road.dx must be positive, got {self.dx!r}")
+        e.setflags(write=False)
+        s.setflags(write=False)
+        object.__setattr__(self, "elevation_grid", e)
+        object.__setattr__(self, "slope_grid", s)
+        object.__setattr__(self, "bumps", tuple(self.bumps))
+        x = self.x
+        splines = tuple(CubicHermiteSpline(x, e[i], s[i], extrapolate=False) for i in range(2))
+        object.__setattr__(self, "_splines", splines)
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def x(self) -> np.ndarray:
+        """Grid positions [m]."""
+        return self.x0 + self.dx * np.arange(self.elevation_grid.shape[1])
+
+    @property
+    def x_range(self) -> tuple[float, float]:
+        return float(self.x0), float(self.x0 + self.dx * (self.elevation_grid.shape[1] - 1))
+
+    def _check(self, x: np.ndarray, track: str) -> int:
+        if track not in TRACK_NAMES:
+            raise ValueError(f"unknown track {track!r}; valid: {TRACK_NAMES}")
+        lo, hi = self.x_range
+        tol = 1e-9 * max(1.0, abs(hi))
+        if x.size and (np.nanmin(x) < lo - tol or np.nanmax(x) > hi + tol or not np.all(np.isfinite(x))):
+            raise ValueError(f"x outside the road profile [{lo:g}, {hi:g}] m: got [{np.nanmin(x):g}, {np.nanmax(x):g}]")
+        return TRACK_NAMES.index(track)
+
+    def elevation(self, x, track: str = "left") -> np.ndarray:
+        """Road elevation [m] (upward positive) of a wheel track at bridge coordinate x [m]."""
+        x = np.asarray(x, float)
+        i = self._check(x, track)
+        lo, hi = self.x_range
+        z = self._splines[i](np.clip(x, lo, hi))
+        for b in self.bumps:
+            if b.applies_to(track):
+                z = z + b.evaluate(x)[0]
+        return z
+
+    def slope(self, x, track: str = "left") -> np.ndarray:
+        """Road slope dz/dx [-] of a wheel track at x [m]."""
+        x = np.asarray(x, float)
+        i = self._check(x, track)
+        lo, hi = self.x_range
+        d = self._splines[i](np.clip(x, lo, hi), 1)
+        for b in self.bumps:
+            if b.applies_to(track):
+                d = d + b.evaluate(x)[1]
+        return d
+
+    def with_bumps(self, bumps) -> Road:
+        """A copy with these bumps instead of the current ones."""
+        return dataclasses.replace(self, bumps=tuple(bumps))
+
+    def without_bumps(self) -> Road:
+        return dataclasses.replace(self, bumps=())
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def random(
+        cls,
+        generator: str = "paper",
+        seed: int | np.random.Generator | None = 0,
+        start: float = -100.0,
+        length: float = 312.0,
+        step: float = 0.02,
+        band: tuple[float, float] = DEFAULT_BAND,
+        tracks: str = "isotropic",
+        track_width: float = PAPER_TREAD,
+        sided: str = "one",
+        n_components: int = DEFAULT_COMPONENTS,
+        tyre_patch: float | None = None,
+        bumps=(),
+        **psd_params,
+    ) -> Road:
+        """A random profile from a named PSD (see ``scenarios.roughness.GENERATORS``).
+
+        Parameters
+        ----------
+        generator : str
+            ``"paper"``, ``"iso8608"`` or ``"smooth"``.
+        seed : int or numpy.random.Generator
+            Same seed, same profile (bit-identical).
+        start, length, step : float
+            Grid start [m], length [m] and spacing [m] (default 0.02 m resolves 10 c/m).
+        band : (float, float)
+            Spatial-frequency band [c/m], default 0.01-10.
+        tracks : str
+            ``"identical"``, ``"independent"`` or ``"isotropic"`` (coherence z K1(z)).
+        track_width : float
+            Distance between the tracks [m] for the isotropic model (Table 3 tread).
+        sided : str
+            Whether the PSD parameters describe a one-sided (default) or two-sided PSD.
+        n_components : int
+            Number of harmonic components (log-spaced bins, jittered).
+        tyre_patch : float, optional
+            Length [m] of a moving-average tyre-contact filter on the roughness (bumps
+            are not filtered).
+        **psd_params
+            Passed to the PSD model (``alpha``, ``beta``, ``n``; ``road_class``).
+        """
+        if not (math.isfinite(length) and length > 0):
+            raise ValueError(f"length must be positive [m], got {length!r}")
+        if not (math.isfinite(step) and 0 < step < length):
+            raise ValueError(f"step must lie in (0, length) [m], got {step!r}")
+        spectrum = make_psd(generator, **psd_params)
+        rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+        n = int(round(length / step)) + 1
+        nyquist = 0.5 / step
+        if band[1] > nyquist:
+            raise ValueError(f"band upper limit {band[1]} c/m exceeds the grid's Nyquist {nyquist:g} c/m")
+        comps = sample_components(spectrum, band, n_components, rng, tracks, track_width, sided, tyre_patch)
+        grids = [synthesize_grid(comps, start, step, n, t) for t in TRACK_NAMES]
+        description = {
+            "generator": generator,
+            "psd": {k: v for k, v in dataclasses.asdict(spectrum).items()},
+            "seed": seed if isinstance(seed, int) or seed is None else "Generator",
+            "band": list(band),
+            "tracks": tracks,
+            "track_width": track_width,
+            "sided": sided,
+            "n_components": n_components,
+            "tyre_patch": tyre_patch,
+            "variance_target": spectrum.variance(band) * (2.0 if sided == "two" else 1.0),
+        }
+        return cls(
+            x0=float(start),
+            dx=float(step),
+            elevation_grid=np.vstack([g[0] for g in grids]),
+            slope_grid=np.vstack([g[1] for g in grids]),
+            bumps=tuple(bumps),
+            description=description,
+        )
+
+    @classmethod
+    def paper(cls, seed: int | np.random.Generator | None = 0, bumps: bool = True, **options) -> Road:
+        """The paper's road: its PSD (alpha 1e-7 m^2 c/m, beta 0.05 c/m, n 2), both tracks
+        (isotropic coherence over the 1.86 m tread), and the A1-joint bumps."""
+        return cls.random("paper", seed=seed, bumps=paper_bumps() if bumps else (), **options)
+
+    @classmethod
+    def iso8608(cls, road_class: str, seed: int | np.random.Generator | None = 0, **options) -> Road:
+        """A random profile of ISO 8608 class ``road_class`` (A-H, geometric-mean Gd(n0))."""
+        return cls.random("iso8608", seed=seed, road_class=road_class, **options)
+
+    @classmethod
+    def smooth(cls, start: float = -100.0, length: float = 312.0, step: float = 0.02, bumps=()) -> Road:
+        """A perfectly smooth road (bumps optional)."""
+        if not (math.isfinite(length) and length > 0):
+            raise ValueError(f"length must be positive [m], got {length!r}")
+        n = int(round(length / step)) + 1
+        zero = np.zeros((2, n))
+        return cls(float(start), float(step), zero, zero, tuple(bumps), {"generator": "smooth"})
+
+    @classmethod
+    def from_csv(cls, path: str | Path, bumps=()) -> Road:
+        """A measured profile from a CSV file with header ``x,left,right`` (metres).
+
+        ``x`` must be uniformly spaced and increasing; slopes are taken by second-order
+        central differences (``numpy.gradient``).
+        """
+        path = Path(path)
+        rows: list[list[float]] = []
+        with open(path, newline="") as fh:
+            reader = csv.reader(fh)
+            header = [h.strip().lower() for h in next(reader, [])]
+            if header != ["x", "left", "right"]:
+                raise ValueError(f"{path}: header must be 'x,left,right', got {','.join(header)!r}")
+            for lineno, row in enumerate(reader, start=2):
+                if not row or all(not c.strip() for c in row):
+                    continue
+                if len(row) != 3:
+                    raise ValueError(f"{path}, line {lineno}: expected 3 columns, got {len(row)}")
+                try:
+                    values = [float(c) for c in row]
+                except ValueError:
+                    raise ValueError(f"{path}, line {lineno}: not a number in {row!r}") from None
+                if not all(math.isfinite(v) for v in values):
+                    raise ValueError(f"{path}, line {lineno}: non-finite value in {row!r}")
+                rows.append(values)
+        if len(rows) < 3:
+            raise ValueError(f"{path}: needs at least 3 data rows, got {len(rows)}")
+        data = np.array(rows)
+        x = data[:, 0]
+        steps = np.diff(x)
+        if np.any(steps <= 0):
+            raise ValueError(f"{path}: x must increase strictly (line {int(np.argmax(steps <= 0)) + 3})")
+        if np.ptp(steps) > 1e-6 * steps.mean():
+            raise ValueError(f"{path}: x must be uniformly spaced (steps from {steps.min():g} to {steps.max():g} m)")
+        dx = float(steps.mean())
+        elev = data[:, 1:].T
+        slope = np.gradient(elev, dx, axis=1, edge_order=2)
+        return cls(float(x[0]), dx, elev, slope, tuple(bumps), {"generator": "csv", "path": str(path)})
