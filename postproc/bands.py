@@ -1,0 +1,174 @@
+"""1/3-octave bands (IEC 61260-1, base 10) and band levels by FFT summation or filter bank."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal
+
+from ._checks import as_rate, as_reference, as_signal
+from .weighting import frequency_response, get_weighting
+
+NOMINAL = (
+    0.8,
+    1.0,
+    1.25,
+    1.6,
+    2.0,
+    2.5,
+    3.15,
+    4.0,
+    5.0,
+    6.3,
+    8.0,
+    10.0,
+    12.5,
+    16.0,
+    20.0,
+    25.0,
+    31.5,
+    40.0,
+    50.0,
+    63.0,
+    80.0,
+    100.0,
+    125.0,
+    160.0,
+    200.0,
+    250.0,
+    315.0,
+    400.0,
+    500.0,
+)
+DEFAULT_BANDS = (1.0, 100.0)  # the paper's 21 bands (REFERENCES.md: 1-100 Hz is the likely reading)
+
+
+def third_octave_bands(bands: tuple[float, float] = DEFAULT_BANDS) -> dict[str, np.ndarray]:
+    """Exact base-10 centres fm = 1000 * 10^(k/10) Hz and edges fm * 10^(+-1/20), for the
+    bands whose nominal centres run from ``bands[0]`` to ``bands[1]`` inclusive.
+
+    Returns a dict with ``centre``, ``lower``, ``upper`` [Hz] and ``nominal`` labels.
+    """
+    lo, hi = bands
+    if not (0 < lo <= hi):
+        raise ValueError(f"bands must be (low, high) nominal centres with 0 < low <= high, got {bands!r}")
+    k_lo, k_hi = int(round(10 * np.log10(lo / 1000))), int(round(10 * np.log10(hi / 1000)))
+    k = np.arange(k_lo, k_hi + 1)
+    centre = 1000.0 * 10.0 ** (k / 10)
+    nominal = np.array([min(NOMINAL, key=lambda n: abs(np.log10(n / c))) for c in centre])
+    return {"centre": centre, "lower": centre * 10 ** (-1 / 20), "upper": centre * 10 ** (1 / 20), "nominal": nominal}
+
+
+def padded_length(n: int, fs: float, resolution: float) -> int:
+    """Record length (samples) after zero padding so that the bin spacing <= ``resolution`` [Hz];
+    a record already long enough is not padded (padding would spread a periodic signal's bins)."""
+    need = int(np.ceil(fs / resolution))
+    return n if n >= need else int(2 ** np.ceil(np.log2(need)))
+
+
+def band_mean_squares(x: np.ndarray, fs: float, edges_lo, edges_hi, weighting: str = "flat", pad_to: int | None = None):
+    """Mean square [unit^2] of the weighted record in each band [f_lo, f_hi), by one-sided
+    periodogram summation over the zero-padded record; normalised by the record's own
+    duration, so that bands tiling 0..fs/2 add up to mean(x_w^2) exactly (Parseval)."""
+    n = len(x)
+    N = pad_to or n
+    X = np.fft.rfft(x, N)
+    f = np.fft.rfftfreq(N, 1 / fs)
+    power = np.abs(X * frequency_response(weighting, f)) ** 2
+    power[1:] *= 2.0
+    if N % 2 == 0:
+        power[-1] /= 2.0  # Nyquist bin appears once
+    power /= N * n  # sum over all bins = mean square over the original n samples
+    lo = np.asarray(edges_lo, float)
+    hi = np.asarray(edges_hi, float)
+    idx_lo = np.searchsorted(f, lo, side="left")
+    idx_hi = np.searchsorted(f, hi, side="left")
+    csum = np.concatenate([[0.0], np.cumsum(power)])
+    return csum[idx_hi] - csum[idx_lo]
+
+
+def _check_bands(fs: float, table: dict) -> None:
+    if table["upper"][-1] >= fs / 2:
+        raise ValueError(
+            f"sampling rate fs = {fs:g} Hz is too low for the band at {table['nominal'][-1]:g} Hz "
+            f"(its upper edge {table['upper'][-1]:.1f} Hz must lie below fs/2 = {fs / 2:g} Hz)"
+        )
+
+
+def band_levels(
+    signal_,
+    fs: float,
+    weighting: str = "jis-vertical",
+    reference: float = 1e-5,
+    bands: tuple[float, float] = DEFAULT_BANDS,
+    method: str = "fft",
+):
+    """Weighted 1/3-octave band levels of an acceleration record.
+
+    Parameters
+    ----------
+    signal_ : (n,) array
+        Acceleration [m/s^2].
+    fs : float
+        Sampling rate [Hz].
+    weighting : str
+        Name in ``postproc.weighting.WEIGHTINGS`` ("jis-vertical", "iso-wk", "flat", ...).
+    reference : float
+        a0 [m/s^2]: 1e-5 (JIS C 1510, default) or 1e-6 (ISO 8041 / ISO 1683).
+    bands : (float, float)
+        Nominal centres of the lowest and highest band [Hz]; default 1-100 Hz (21 bands).
+    method : "fft" or "filter"
+        "fft": periodogram summation over each band (exact energy bookkeeping), the record
+        zero-padded only if needed for the lowest band to hold at least 4 bins. "filter": an 8th-order Butterworth
+        band-pass bank (SOS), the record decimated by 2 for bands far below Nyquist, run over
+        the record plus a 20 s silent tail so the ringing of the narrow low bands is counted.
+
+    Returns
+    -------
+    centres_hz : (n_bands,) array
+        Exact band centres [Hz].
+    levels_db : (n_bands,) array
+        10 log10(mean square in band / a0^2) over the record's duration [dB].
+    """
+    x = as_signal(signal_)
+    fs = as_rate(fs)
+    a0 = as_reference(reference)
+    get_weighting(weighting)
+    table = third_octave_bands(bands)
+    _check_bands(fs, table)
+    if method == "fft":
+        width = table["upper"][0] - table["lower"][0]
+        ms = band_mean_squares(x, fs, table["lower"], table["upper"], weighting, padded_length(len(x), fs, width / 4))
+    elif method == "filter":
+        ms = _filter_bank(x, fs, table, weighting)
+    else:
+        raise ValueError(f"unknown method {method!r}; valid: 'fft', 'filter'")
+    with np.errstate(divide="ignore"):
+        return table["centre"], 10 * np.log10(ms / a0**2)
+
+
+def weighted_record(x: np.ndarray, fs: float, weighting: str, tail: float = 0.0) -> np.ndarray:
+    """The record filtered by the analog weighting, applied exactly in the frequency domain on
+    a zero-padded copy (linear, not circular, convolution for the impulse response's decay);
+    ``tail`` [s] of silence after the record is kept in the output."""
+    n_tail = int(round(tail * fs))
+    N = int(2 ** np.ceil(np.log2(2 * (len(x) + n_tail))))
+    f = np.fft.rfftfreq(N, 1 / fs)
+    y = np.fft.irfft(np.fft.rfft(x, N) * frequency_response(weighting, f), N)
+    return y[: len(x) + n_tail]
+
+
+def _filter_bank(x: np.ndarray, fs: float, table: dict, weighting: str, order: int = 8, tail: float = 20.0):
+    n = len(x)
+    y = weighted_record(x, fs, weighting, tail=tail)
+    out = np.zeros(len(table["centre"]))
+    # from the top band down, decimating by 2 while the band stays far below the new Nyquist
+    rate, current = fs, y
+    for i in range(len(out) - 1, -1, -1):
+        while table["upper"][i] < rate / 40 and len(current) > 256:
+            # zero-phase FIR: 0.008 dB per stage in the passband (an IIR Chebyshev lost 0.05 dB)
+            current = signal.decimate(current, 2, ftype="fir", zero_phase=True)
+            rate /= 2
+        sos = signal.butter(order, [table["lower"][i], table["upper"][i]], btype="bandpass", fs=rate, output="sos")
+        band = signal.sosfilt(sos, current)
+        out[i] = np.sum(band**2) / rate / (n / fs)  # energy over the record's duration
+    return out

@@ -1,0 +1,72 @@
+"""Vibration level (JIS C 1510 / ISO 8041), overall level, and the level along a line of nodes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._checks import as_rate, as_reference, as_signal
+from .bands import DEFAULT_BANDS, band_levels, weighted_record
+from .weighting import get_weighting, weighting_sos  # noqa: F401  (re-exported for users)
+
+JIS_REFERENCE = 1e-5  # [m/s^2], a0 of JIS C 1510 (paper Eq. 12: 0.001 Gal)
+ISO_REFERENCE = 1e-6  # [m/s^2], a0 of ISO 8041 / ISO 1683 (0.0001 Gal)
+METER_TIME_CONSTANT = 0.63  # [s], JIS C 1510 vibration level meter
+
+
+def running_mean_square(x_w: np.ndarray, fs: float, time_constant: float) -> np.ndarray:
+    """Exponential running mean square (1/tau) int x^2(xi) exp(-(t - xi)/tau) dxi, discretised
+    exactly for a piecewise-constant x^2: y_n = e^(-dt/tau) y_(n-1) + (1 - e^(-dt/tau)) x_n^2."""
+    from scipy.signal import lfilter
+
+    a = np.exp(-1.0 / (fs * time_constant))
+    return lfilter([1 - a], [1, -a], x_w**2)
+
+
+def vibration_level(
+    signal_,
+    fs: float,
+    weighting: str = "jis-vertical",
+    reference: float = JIS_REFERENCE,
+    time_constant: float | None = None,
+) -> float:
+    """Vibration level VL = 20 log10(a_w / a0) [dB] of an acceleration record [m/s^2].
+
+    ``time_constant=None``: a_w is the energy RMS of the whole weighted record.
+    A number [s] (JIS: 0.63): the maximum of the exponential running RMS (a meter's
+    reading), computed over the record followed by 5 time constants of silence.
+    """
+    x = as_signal(signal_)
+    fs = as_rate(fs)
+    a0 = as_reference(reference)
+    get_weighting(weighting)
+    if time_constant is None:
+        y = weighted_record(x, fs, weighting)
+        return float(10 * np.log10(np.mean(y**2) / a0**2))
+    if not time_constant > 0:
+        raise ValueError(f"time_constant must be positive [s] or None, got {time_constant!r}")
+    y = weighted_record(x, fs, weighting, tail=5 * time_constant)
+    return float(10 * np.log10(running_mean_square(y, fs, time_constant).max() / a0**2))
+
+
+def overall_level(levels_db) -> float:
+    """OVL = 10 log10 sum 10^(VL_i / 10) [dB] (paper Eq. 13)."""
+    levels = np.asarray(levels_db, float)
+    if levels.size == 0 or np.any(np.isnan(levels)):
+        raise ValueError("levels_db must be a non-empty array without NaN")
+    return float(10 * np.log10(np.sum(10 ** (levels / 10))))
+
+
+def overall_level_along(
+    records,
+    fs: float,
+    weighting: str = "jis-vertical",
+    reference: float = JIS_REFERENCE,
+    bands: tuple[float, float] = DEFAULT_BANDS,
+    method: str = "fft",
+) -> np.ndarray:
+    """OVL [dB] of each record in ``records`` (n_points, n_samples), e.g. the deck nodes
+    along the span (paper Fig. 11)."""
+    arr = np.asarray(records, float)
+    if arr.ndim != 2:
+        raise ValueError(f"records must have shape (n_points, n_samples), got {arr.shape}")
+    return np.array([overall_level(band_levels(r, fs, weighting, reference, bands, method)[1]) for r in arr])
