@@ -44,7 +44,8 @@ def plot_band_levels(centres, levels_by_case: dict, ax=None, reference_label: st
     width = 0.8 / max(n, 1)
     pos = np.arange(len(centres))
     for i, (case, levels) in enumerate(levels_by_case.items()):
-        ax.bar(pos + (i - (n - 1) / 2) * width, levels, width, label=case)
+        shown = np.where(np.isfinite(levels), levels, np.nan)  # an empty band (-inf dB) draws no bar
+        ax.bar(pos + (i - (n - 1) / 2) * width, shown, width, label=case)
     ax.set_xticks(pos)
     ax.set_xticklabels([f"{c:.3g}" for c in centres], rotation=60)
     ax.set_xlabel("1/3-octave band centre [Hz]")
