@@ -85,6 +85,45 @@ def _cmd_road(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_scenario(path: Path):
+    import runpy
+
+    if not path.exists():
+        raise ValueError(f"scenario file {path} does not exist")
+    namespace = runpy.run_path(str(path), run_name="vbi_scenario")
+    if "scenario" not in namespace:
+        raise ValueError(f"{path} must define a variable named 'scenario' (a scenarios.Scenario)")
+    from .scenario import Scenario
+
+    sc = namespace["scenario"]
+    if not isinstance(sc, Scenario):
+        raise ValueError(f"{path}: 'scenario' is a {type(sc).__name__}, not a scenarios.Scenario")
+    return sc
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .run import run
+
+    sc = _load_scenario(args.scenario)
+    out = args.out or Path("vbi-output") / f"{args.scenario.stem}.npz"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    print(
+        f"running {args.scenario} ({len(sc.passes)} vehicle pass(es), {sc.bridge.n_modes} modes, "
+        f"integrator {sc.integrator}, step {sc.step_size:g} s) ...",
+        flush=True,
+    )
+    result = run(sc, engine=args.engine)
+    path = result.save(out)
+    print(
+        f"{result.metadata['n_steps']} steps in {result.metadata['wall_time_s']:.2f} s; {len(result.channels)} channels"
+    )
+    for name in sorted(result.channels):
+        v = result[name]
+        print(f"  {name:<32} peak |x| = {abs(v).max():.4g} {result.units[name]}")
+    print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="vbi", description="Vehicle-bridge interaction on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -101,6 +140,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-bumps", action="store_true", help="leave out the A1-joint bumps")
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "road")
     p.set_defaults(func=_cmd_road)
+    p = sub.add_parser("run", help="run a scenario file (a Python file defining `scenario`) and save its Result")
+    p.add_argument("scenario", type=Path)
+    p.add_argument("--engine", default="exudyn")
+    p.add_argument("--out", type=Path, help="default: vbi-output/<file stem>.npz")
+    p.set_defaults(func=_cmd_run)
     return parser
 
 

@@ -1,0 +1,119 @@
+"""Where a wheel load goes: the deck's shape functions at a point (x, y).
+
+Plate decks (``paper_bridge``): the bilinear shape functions of the 4-node deck element
+containing the point (the paper's distribution vector Psi, Eq. 3), on a structured grid of
+axis-parallel rectangles. Beam bridges: the cubic Hermite shape functions of the deck-line
+element, using the nodes' deflections and rotations (dw/dx = -ry), so the deflection
+under a wheel and its slope are continuous. Off the deck (approach, run-out) a point has
+no rows: the road there is rigid.
+
+On a Guyan-reduced beam bridge, the Hermite rows load the rotational DOFs, which Guyan
+condenses statically without their load term: the sum of the reactions under a point load
+inside an element is then off by 12 % at 5 m elements and 0.9 % at 2 m (measured, two 20 m
+spans); ``reduce_bridge(..., guyan=False)`` is exact. Plate decks load translations only.
+
+Rows are sparse: for each point, 4 entries (node, dof, weight, d weight / dx), dof 2 = uz
+and 4 = ry, so that ``w(x, y) = sum weight * u[node, dof]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .modal import ModalBridge
+
+
+@dataclass(frozen=True, eq=False)
+class DeckRows:
+    """Shape-function rows of n points: arrays (n, 4)."""
+
+    nodes: np.ndarray
+    dofs: np.ndarray
+    weights: np.ndarray
+    dweights_dx: np.ndarray
+
+    def modal(self, mode_shapes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Mode-shape rows at the points, (n, n_modes): deflection and its x-derivative
+        per unit modal coordinate (upward)."""
+        import scipy.sparse as sp
+
+        n_nodes, n_dof, m = mode_shapes.shape
+        flat = mode_shapes.reshape(n_nodes * n_dof, m)
+        cols = (self.nodes * n_dof + self.dofs).ravel()
+        rows = np.repeat(np.arange(len(self.nodes)), 4)
+        shape = (len(self.nodes), n_nodes * n_dof)
+        W = sp.csr_matrix((self.weights.ravel(), (rows, cols)), shape=shape)
+        dW = sp.csr_matrix((self.dweights_dx.ravel(), (rows, cols)), shape=shape)
+        return np.asarray(W @ flat), np.asarray(dW @ flat)
+
+
+class DeckInterpolator:
+    """Shape functions of a ``ModalBridge``'s deck (see the module docstring)."""
+
+    def __init__(self, modal: ModalBridge):
+        xyz = modal.node_xyz
+        if len(modal.deck_shells):
+            used = np.unique(modal.deck_shells)
+            xs = np.unique(np.round(xyz[used, 0], 9))
+            ys = np.unique(np.round(xyz[used, 1], 9))
+            grid = -np.ones((len(xs), len(ys)), dtype=int)
+            for node in used:
+                i = np.searchsorted(xs, round(xyz[node, 0], 9))
+                j = np.searchsorted(ys, round(xyz[node, 1], 9))
+                grid[i, j] = node
+            if (grid < 0).any() or len(used) != grid.size:
+                raise ValueError("deck interpolation needs a structured grid of axis-parallel rectangles")
+            self.kind = "plate"
+            self.xs, self.ys, self.grid = xs, ys, grid
+        else:
+            line = np.asarray(modal.deck_line)
+            if len(line) < 2:
+                raise ValueError("the bridge has neither deck shells nor a deck line")
+            order = np.argsort(xyz[line, 0])
+            self.kind = "beam"
+            self.line = line[order]
+            self.xs = xyz[self.line, 0]
+            self.ys = np.array([xyz[self.line, 1].min(), xyz[self.line, 1].max()])
+
+    @property
+    def x_range(self) -> tuple[float, float]:
+        return float(self.xs[0]), float(self.xs[-1])
+
+    @property
+    def y_range(self) -> tuple[float, float]:
+        return float(self.ys[0]), float(self.ys[-1])
+
+    def rows(self, x, y) -> DeckRows:
+        """Shape-function rows at points (x, y) [m]; zero rows off the deck's length."""
+        x = np.atleast_1d(np.asarray(x, float))
+        y = np.broadcast_to(np.asarray(y, float), x.shape)
+        n = len(x)
+        nodes = np.zeros((n, 4), int)
+        dofs = np.full((n, 4), 2, int)
+        w = np.zeros((n, 4))
+        dw = np.zeros((n, 4))
+        on = (x >= self.xs[0]) & (x <= self.xs[-1])
+        i = np.clip(np.searchsorted(self.xs, x, side="right") - 1, 0, len(self.xs) - 2)
+        hx = self.xs[i + 1] - self.xs[i]
+        s = (x - self.xs[i]) / hx
+        if self.kind == "plate":
+            j = np.clip(np.searchsorted(self.ys, y, side="right") - 1, 0, len(self.ys) - 2)
+            t = (y - self.ys[j]) / (self.ys[j + 1] - self.ys[j])
+            g = self.grid
+            nodes[:] = np.column_stack([g[i, j], g[i + 1, j], g[i + 1, j + 1], g[i, j + 1]])
+            w[:] = np.column_stack([(1 - s) * (1 - t), s * (1 - t), s * t, (1 - s) * t])
+            dw[:] = np.column_stack([-(1 - t), 1 - t, t, -t]) / hx[:, None]
+        else:
+            a, b = self.line[i], self.line[i + 1]
+            nodes[:] = np.column_stack([a, a, b, b])
+            dofs[:] = [2, 4, 2, 4]
+            h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+            d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+            # slope dof is dw/dx = -ry: weights on ry carry a minus sign
+            w[:] = np.column_stack([h00, -hx * h10, h01, -hx * h11])
+            dw[:] = np.column_stack([d00 / hx, -d10, d01 / hx, -d11])
+        w[~on] = 0.0
+        dw[~on] = 0.0
+        return DeckRows(nodes, dofs, w, dw)

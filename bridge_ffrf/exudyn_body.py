@@ -1,0 +1,150 @@
+"""The ``ModalBridge`` as an Exudyn ``ObjectFFRFreducedOrder`` with its floating frame fixed.
+
+Two forms (EXUDYN_NOTES.md, measured with Exudyn 1.13.6):
+
+- ``"kinematic"`` (default): the FFRF object with ``computeFFRFterms=False`` and zero mass
+  carries the mode basis (mesh, sensors, visualisation); the modal dynamics, M = I,
+  K = diag(omega^2), D = diag(2 zeta omega), sit in an ``ObjectGenericODE2`` on the same
+  modal node. About 10x cheaper per step than the full form.
+- ``"ffrf"``: the full floating-frame formulation, inertia terms computed from the lumped
+  translational masses, reduced M, K, D set explicitly (Guyan's rotary inertia is not in
+  the translational rows). With the frame fixed, both forms integrate the same equations.
+
+The frame's rigid-body node (Rxyz) is held by six coordinate constraints to ground.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .modal import ModalBridge
+
+FORMS = ("kinematic", "ffrf")
+
+
+@dataclass(frozen=True)
+class BridgeHandle:
+    """Exudyn item numbers of the bridge (kept inside this handle, STYLE.md)."""
+
+    modal_node: int
+    frame_node: int
+    ffrf_object: int
+    modal_object: int | None
+    n_modes: int
+    form: str
+
+
+def _skew_stack(vectors: np.ndarray) -> np.ndarray:
+    """For a (3n,) vector: the (3n, 3) stack of the nodes' cross-product matrices; for a
+    (3n, m) matrix: (3n, 3m), block column j being the stack of column j."""
+    v = vectors.reshape(-1, 3, *vectors.shape[1:])
+    n = v.shape[0]
+    out = np.zeros((n, 3, 3) + vectors.shape[1:])
+    out[:, 0, 1], out[:, 0, 2] = -v[:, 2], v[:, 1]
+    out[:, 1, 0], out[:, 1, 2] = v[:, 2], -v[:, 0]
+    out[:, 2, 0], out[:, 2, 1] = -v[:, 1], v[:, 0]
+    if vectors.ndim == 1:
+        return out.reshape(3 * n, 3)
+    m = vectors.shape[1]
+    return out.transpose(0, 1, 3, 2).reshape(3 * n, 3 * m)
+
+
+def ffrf_inertia_terms(modal: ModalBridge) -> dict[str, np.ndarray]:
+    """The constant FFRF mass terms of the reduced body from the lumped translational
+    masses (nodal-based FFRF with modal reduction, Zwoelfer & Gerstmayr 2020)."""
+    n = len(modal.node_names)
+    m_diag = modal.mass_per_node.reshape(-1)  # (3n,)
+    psi = modal.mode_shapes[:, :3, :].reshape(3 * n, -1)
+    x_ref = modal.node_xyz.reshape(-1)
+    phit = np.tile(np.eye(3), (n, 1))
+    x_tilde = _skew_stack(x_ref)
+    psi_tilde = _skew_stack(psi)
+    M = m_diag[:, None]
+    total = float(modal.mass_per_node[:, 0].sum())
+    return {
+        "mass": total,
+        "inertia": x_tilde.T @ (M * x_tilde),
+        "centerOfMass": (phit.T @ (m_diag * x_ref)) / total,
+        "mPsiTildePsi": psi_tilde.T @ (M * psi),
+        "mPsiTildePsiTilde": psi_tilde.T @ (M * psi_tilde),
+        "mPhitTPsi": phit.T @ (M * psi),
+        "mPhitTPsiTilde": phit.T @ (M * psi_tilde),
+        "mXRefTildePsi": x_tilde.T @ (M * psi),
+        "mXRefTildePsiTilde": x_tilde.T @ (M * psi_tilde),
+    }
+
+
+def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> BridgeHandle:
+    """Add the bridge to an Exudyn ``MainSystem``; returns its handle."""
+    import exudyn as exu
+    from exudyn.itemInterface import (
+        CoordinateConstraint,
+        MarkerNodeCoordinate,
+        NodeGenericODE2,
+        NodePointGround,
+        NodeRigidBodyRxyz,
+        ObjectFFRFreducedOrder,
+        ObjectGenericODE2,
+    )
+
+    if form not in FORMS:
+        raise ValueError(f"unknown bridge form {form!r}; valid: {FORMS}")
+    n = modal.n_modes
+    nn = len(modal.node_names)
+    frame = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
+    modal_node = mbs.AddNode(
+        NodeGenericODE2(
+            numberOfODE2Coordinates=n,
+            referenceCoordinates=[0.0] * n,
+            initialCoordinates=[0.0] * n,
+            initialCoordinates_t=[0.0] * n,
+        )
+    )
+    basis = modal.mode_shapes[:, :3, :].reshape(3 * nn, n)
+    K = np.diag(modal.omega**2)
+    D = np.diag(modal.modal_damping)
+    if form == "kinematic":
+        z = np.zeros
+        terms = {
+            "mass": 0.0,
+            "inertia": z((3, 3)),
+            "centerOfMass": [0.0, 0.0, 0.0],
+            "mPsiTildePsi": z((3 * n, n)),
+            "mPsiTildePsiTilde": z((3 * n, 3 * n)),
+            "mPhitTPsi": z((3, n)),
+            "mPhitTPsiTilde": z((3, 3 * n)),
+            "mXRefTildePsi": z((3, n)),
+            "mXRefTildePsiTilde": z((3, 3 * n)),
+        }
+        reduced = {
+            "massMatrixReduced": z((n, n)),
+            "stiffnessMatrixReduced": z((n, n)),
+            "dampingMatrixReduced": z((n, n)),
+        }
+    else:
+        terms = ffrf_inertia_terms(modal)
+        reduced = {"massMatrixReduced": np.eye(n), "stiffnessMatrixReduced": K, "dampingMatrixReduced": D}
+    ffrf = mbs.AddObject(
+        ObjectFFRFreducedOrder(
+            nodeNumbers=[frame, modal_node],
+            modeBasis=basis,
+            referencePositions=modal.node_xyz.reshape(-1),
+            computeFFRFterms=(form == "ffrf"),
+            **reduced,
+            **terms,
+        )
+    )
+    modal_object = None
+    if form == "kinematic":
+        modal_object = mbs.AddObject(
+            ObjectGenericODE2(nodeNumbers=[modal_node], massMatrix=np.eye(n), stiffnessMatrix=K, dampingMatrix=D)
+        )
+    ground = mbs.AddNode(NodePointGround())
+    m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    for i in range(6):
+        m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=frame, coordinate=i))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[m_ground, m]))
+    del exu
+    return BridgeHandle(modal_node, frame, ffrf, modal_object, n, form)

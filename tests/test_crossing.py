@@ -1,0 +1,251 @@
+"""The Exudyn crossing: contract tests against the numpy model, closed forms, invariants."""
+
+import os
+
+import numpy as np
+import pytest
+
+from bridge_ffrf import beam_bridge, reduce_bridge
+from bridge_ffrf.paper import paper_bridge
+from scenarios import Result, Road, Scenario, VehiclePass, run
+from scenarios.exudyn_engine import SolverError
+from vehicles import MovingForce, SprungMass, paper_truck
+
+EI, MASS, L = 1e10, 1e4, 30.0
+
+
+@pytest.fixture(scope="module")
+def paper_modal(tmp_path_factory):
+    return reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=40, cache_dir=tmp_path_factory.mktemp("cache"))
+
+
+@pytest.mark.parametrize("form", ["kinematic", "ffrf"])
+def test_assembled_bridge_has_the_modal_frequencies(paper_modal, form):
+    import exudyn as exu
+
+    from bridge_ffrf.exudyn_body import add_modal_bridge
+
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    add_modal_bridge(mbs, paper_modal, form)
+    mbs.Assemble()
+    lam = np.sort(np.asarray(mbs.ComputeODE2Eigenvalues()[0]))
+    # the issue's 1e-6; a dense eigen-solution of diag(omega^2) is exact to round-off
+    np.testing.assert_allclose(np.sqrt(lam), paper_modal.omega, rtol=1e-6)
+
+
+def fryba_midspan(t, v, P=1e5, terms=200):
+    """Fryba's series (REFERENCES.md) for a constant force on a simply supported beam;
+    a resonant term (j = alpha) takes its limit (sin j^2 w1 t - j^2 w1 t cos j^2 w1 t) / (2 j^4)."""
+    f1 = np.pi / (2 * L**2) * np.sqrt(EI / MASS)
+    w1, om, al = 2 * np.pi * f1, np.pi * v / L, v / (2 * f1 * L)
+    total = np.zeros_like(t)
+    for j in range(1, terms + 1):
+        if abs(j - al) < 1e-9:
+            term = (np.sin(j**2 * w1 * t) - j**2 * w1 * t * np.cos(j**2 * w1 * t)) / (2 * j**4)
+        else:
+            term = (np.sin(j * om * t) - al / j * np.sin(j**2 * w1 * t)) / (j**2 * (j**2 - al**2))
+        total += term * np.sin(j * np.pi / 2)
+    return P * L**3 / (48 * EI) * 96 / np.pi**4 * total
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.5, 1.0])
+def test_moving_force_against_fryba(alpha):
+    modal = reduce_bridge(beam_bridge([L], EI, MASS, 40), n_modes=12, damping_ratios=(0, 0), cache=False)
+    f1 = np.pi / (2 * L**2) * np.sqrt(EI / MASS)
+    v = alpha * 2 * f1 * L
+    h = min(1e-3, L / v / 2000)
+    sc = Scenario(
+        bridge=modal,
+        road=Road.smooth(start=-10, length=L + 400),
+        step_size=h,
+        duration=L / v,
+        passes=[VehiclePass(MovingForce(1e5), speed=v, start_position=0.0, name="F")],
+        observe=["span1_mid"],
+    )
+    r = run(sc)
+    w = r["span1_mid.displacement"]
+    exact = fryba_midspan(r.time, v)
+    # issue: 0.5 % of the peak. Sources: 12 modes (static truncation ~1e-4), lumped-mass
+    # frequencies (6e-5), Newmark period error at >= 2000 steps per crossing
+    assert np.abs(w - exact).max() < 5e-3 * np.abs(exact).max()
+    if alpha == 1.0:  # REFERENCES.md: dynamic coefficient 96/(2 pi^3) = 1.5481 at alpha = 1
+        static = 1e5 * L**3 / (48 * EI)
+        assert np.abs(exact).max() / static == pytest.approx(1.5481, rel=2e-3)
+
+
+def test_truck_wheel_loads_at_rest_equal_table3(paper_modal):
+    truck = paper_truck()
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.smooth(),
+        duration=0.02,
+        passes=[VehiclePass(truck, speed=1.0, start_position=-20.0, name="truck")],
+    )
+    r = run(sc)
+    expected = {"axle1": 42.95e3 / 2, "axle2": 153.08e3 / 4, "axle3": 153.08e3 / 4}  # Table 3 shared over wheels
+    for wheel in ("axle1_left", "axle1_right", "axle2_left", "axle2_right", "axle3_left", "axle3_right"):
+        load = r[f"truck.{wheel}.load"]
+        # on the rigid approach the truck stays in its static equilibrium: round-off
+        np.testing.assert_allclose(load, expected[wheel[:5]], rtol=1e-9)
+
+
+def test_reactions_carry_the_weight_once_settled():
+    # the full model (guyan=False) with all but one mode: the Hermite wheel-load distribution
+    # puts moments on rotational DOFs, which Guyan condenses statically (see bridge_ffrf.deck)
+    modal = reduce_bridge(
+        beam_bridge([20.0, 20.0], EI, MASS, 4), n_modes=22, guyan=False, damping_ratios=(0.5, 0.5), cache=False
+    )
+    vehicle = SprungMass(mass=5e3, stiffness=5e6, damping=2e5)
+    sc = Scenario(
+        bridge=modal,
+        road=Road.smooth(),
+        step_size=2e-3,
+        duration=3.0,
+        passes=[VehiclePass(vehicle, speed=1e-3, start_position=13.0, name="m")],
+    )
+    r = run(sc)
+    total = sum(r[f"support{i}.reaction"][-1] for i in range(3))
+    weight = MASS * 40.0 * 9.80665 + 5e3 * 9.80665
+    # after 3 s at 50 % damping the residual motion is below 1e-6 of the weight
+    assert total == pytest.approx(weight, rel=1e-6)
+    assert r["m.wheel.load"][-1] == pytest.approx(5e3 * 9.80665, rel=1e-6)
+
+
+def symmetric_run(modal, lateral, observe):
+    road = Road.paper(seed=3, tracks="identical", bumps=False)  # the paper's bumps differ left/right
+    sc = Scenario(
+        bridge=modal,
+        road=road,
+        duration=1.2,
+        observe=observe,
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=lateral, name="truck")],
+    )
+    return run(sc)
+
+
+def test_symmetric_truck_on_the_centreline_excites_no_torsion(paper_modal):
+    # Node58 (y = -3.0, girder G1) and Node62 (y = +3.0, G2) at midspan of span 1
+    r = symmetric_run(paper_modal, 0.0, ["Node58", "Node62"])
+    a, b = r["Node58.acceleration"], r["Node62.acceleration"]
+    # mirror-symmetric modes to eigensolver accuracy (1e-12): differences at round-off
+    assert np.abs(a - b).max() < 1e-8 * np.abs(a).max()
+
+
+def test_mirroring_the_lateral_position_mirrors_the_response(paper_modal):
+    left = symmetric_run(paper_modal, 1.5, ["Node58", "Node62"])
+    right = symmetric_run(paper_modal, -1.5, ["Node58", "Node62"])
+    for a, b in (("Node58", "Node62"), ("Node62", "Node58")):
+        x, y = left[f"{a}.acceleration"], right[f"{b}.acceleration"]
+        assert np.abs(x - y).max() < 1e-8 * np.abs(x).max()
+    # the mirror image of the left tyres is the right tyres
+    np.testing.assert_allclose(left["truck.axle2_left.load"], right["truck.axle2_right.load"], rtol=1e-9)
+
+
+def test_kinematic_and_full_ffrf_forms_agree(paper_modal):
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.paper(seed=1),
+        duration=1.0,
+        observe=["Node11", "A1_G1"],
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
+    )
+    a = run(sc)
+    b = run(sc.with_(bridge_form="ffrf"))
+    # the frame is fixed, so the FFRF inertia terms vanish: identical equations, round-off
+    for ch in ("Node11.acceleration", "truck.axle2_left.load", "A1_G1.reaction"):
+        np.testing.assert_allclose(b[ch], a[ch], atol=1e-9 * np.abs(a[ch]).max())
+
+
+def test_no_stray_files_and_independent_of_the_working_directory(tmp_path, paper_modal):
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.smooth(bumps=Road.paper().bumps),
+        duration=0.8,
+        observe=["Node11"],
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, name="truck")],
+    )
+    os.chdir(tmp_path)
+    first = run(sc)
+    assert list(tmp_path.iterdir()) == []
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    os.chdir(other)
+    second = run(sc)
+    assert list(other.iterdir()) == []
+    np.testing.assert_array_equal(first["Node11.acceleration"], second["Node11.acceleration"])
+
+
+def test_result_save_load_roundtrip(tmp_path, paper_modal):
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.paper(seed=0),
+        duration=0.3,
+        observe=["V1", ("probe", 10.0, 1.0)],
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, name="truck")],
+    )
+    r = run(sc)
+    back = Result.load(r.save(tmp_path / "run"))
+    assert sorted(back.channels) == sorted(r.channels)
+    for k in r.channels:
+        np.testing.assert_array_equal(back[k], r[k])
+    np.testing.assert_array_equal(back.time, r.time)
+    assert back.metadata == r.metadata and back.units == r.units
+    assert "probe.acceleration" in r.channels and r.units["V1.acceleration"] == "m/s^2"
+    with pytest.raises(KeyError, match="Node11"):
+        r["Node11.acceleration"]  # not observed: the message lists what is there
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda m: VehiclePass(paper_truck(), speed=0.0), "speed"),
+        (
+            lambda m: Scenario(bridge=m, road=Road.smooth(), passes=[VehiclePass(paper_truck(), 20.0)], step_size=0.0),
+            "step_size",
+        ),
+        (
+            lambda m: Scenario(
+                bridge=m, road=Road.smooth(), passes=[VehiclePass(paper_truck(), 20.0)], observe=["Node999"]
+            ),
+            "Node999",
+        ),
+        (
+            lambda m: Scenario(
+                bridge=m, road=Road.smooth(), passes=[VehiclePass(paper_truck(), 20.0)], integrator="euler"
+            ),
+            "integrator 'euler'",
+        ),
+        (
+            lambda m: run(
+                Scenario(bridge=m, road=Road.smooth(), passes=[VehiclePass(paper_truck(), 20.0, lateral_position=5.0)])
+            ),
+            "off the deck",
+        ),
+        (
+            lambda m: run(
+                Scenario(bridge=m, road=Road.smooth(start=-5.0, length=50.0), passes=[VehiclePass(paper_truck(), 20.0)])
+            ),
+            "road profile covers",
+        ),
+    ],
+)
+def test_bad_input_is_named(paper_modal, make, match):
+    with pytest.raises(ValueError, match=match):
+        make(paper_modal)
+
+
+@pytest.mark.parametrize("integrator, tolerance", [("newmark", 1e-300), ("rk44", 1e-6)])
+def test_solver_failure_states_time_and_step(paper_modal, integrator, tolerance):
+    # a tolerance below round-off cannot be met: Newton fails in the first step; rk44 refuses
+    # the kinematic form's massless FFRF coordinates
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.paper(seed=0),
+        duration=0.5,
+        integrator=integrator,
+        newton_tolerance=tolerance,
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, name="truck")],
+    )
+    with pytest.raises(SolverError, match=integrator + r".*t = .* s \(step \d+ of 500, step size 0.001 s\)"):
+        run(sc)

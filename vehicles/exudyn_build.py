@@ -1,0 +1,95 @@
+"""A ``VehicleModel`` as Exudyn rigid bodies, joints and spring-dampers.
+
+Each body is a rigid body on an Rxyz node whose other coordinates are held by coordinate
+constraints to ground, leaving exactly its own DOFs (vertical translation, roll, pitch as
+listed), so the truck keeps the paper's 8 DOFs. Suspension elements are Cartesian spring-dampers acting vertically
+between points of the bodies. The vehicle sits in a frame moving with it (constant speed,
+Galilean): its bodies stay at fixed x in Exudyn's world, and the tyre contact, which
+knows where each tyre is on the bridge, is added by ``scenarios.exudyn_engine``. Gravity
+is not applied: coordinates are deviations from static equilibrium, and the static tyre
+loads go to the bridge as part of the contact force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .model import VehicleModel
+
+_COORD = {"z": 2, "rx": 3, "ry": 4}
+
+
+@dataclass(frozen=True)
+class VehicleHandle:
+    """Exudyn node and object numbers of a vehicle's bodies, by body name."""
+
+    name: str
+    body_nodes: dict[str, int]
+    body_objects: dict[str, int]
+
+
+def add_vehicle(mbs, model: VehicleModel, name: str, origin: tuple[float, float]) -> VehicleHandle:
+    """Add a vehicle's bodies, joints and suspension to ``mbs``; ``origin`` (x, y) [m] places
+    its reference (front axle, centreline) in Exudyn's world."""
+    from exudyn.itemInterface import (
+        CoordinateConstraint,
+        MarkerBodyPosition,
+        MarkerNodeCoordinate,
+        NodePointGround,
+        NodeRigidBodyRxyz,
+        ObjectConnectorCartesianSpringDamper,
+        ObjectRigidBody,
+    )
+
+    x0, y0 = origin
+    ground_node = mbs.AddNode(NodePointGround())
+    m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+    nodes, objects, heights, xs = {}, {}, {}, {}
+    for b in model.bodies:
+        pos = [x0 + b.x, y0, b.height]
+        node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=pos + [0.0, 0.0, 0.0]))
+        jz = b.roll_inertia + b.pitch_inertia  # yaw is held by the joint: any positive value
+        body = mbs.AddObject(
+            ObjectRigidBody(nodeNumber=node, mass=b.mass, inertia=[b.roll_inertia, b.pitch_inertia, jz, 0.0, 0.0, 0.0])
+        )
+        # coordinate constraints hold x, y, yaw and the body's unused DOFs: with Rxyz angles
+        # these are linear joints, cheaper per step than a generic joint computing rotations
+        for coordinate in _held_coordinates(b.dofs):
+            m_c = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[m_ground, m_c]))
+        nodes[b.name], objects[b.name], heights[b.name], xs[b.name] = node, body, b.height, b.x
+    for s in model.springs:
+        m_low = mbs.AddMarker(
+            MarkerBodyPosition(bodyNumber=objects[s.lower], localPosition=[s.x - xs[s.lower], s.y, 0.0])
+        )
+        m_up = mbs.AddMarker(
+            MarkerBodyPosition(bodyNumber=objects[s.upper], localPosition=[s.x - xs[s.upper], s.y, 0.0])
+        )
+        mbs.AddObject(
+            ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[m_low, m_up],
+                stiffness=[0.0, 0.0, s.stiffness],
+                damping=[0.0, 0.0, s.damping],
+                offset=[0.0, 0.0, heights[s.upper] - heights[s.lower]],
+            )
+        )
+    return VehicleHandle(name, nodes, objects)
+
+
+def _held_coordinates(dofs: tuple[str, ...]) -> list[int]:
+    """Rxyz node coordinates (x, y, z, rx, ry, rz) that a body with these DOFs must hold."""
+    return [i for i in range(6) if i not in {_COORD[d] for d in dofs}]
+
+
+def tyre_coordinate_rows(model: VehicleModel, node_order: list[str]) -> list[list[tuple[int, float]]]:
+    """For each tyre: (index into the concatenated 6-coordinate blocks of ``node_order``,
+    coefficient) giving the vertical displacement of the tyre's axle point."""
+    xs = {b.name: b.x for b in model.bodies}
+    rows = []
+    for t in model.tyres:
+        if not t.body:
+            rows.append([])
+            continue
+        base = 6 * node_order.index(t.body)
+        rows.append([(base + _COORD["z"], 1.0), (base + _COORD["rx"], t.y), (base + _COORD["ry"], -(t.x - xs[t.body]))])
+    return rows

@@ -1,0 +1,162 @@
+"""A vehicle as rigid bodies, vertical suspension elements and tyres, and its linear
+equations on rigid ground.
+
+Coordinates are deviations from static equilibrium, upward positive: a body's vertical
+translation ``z`` [m], roll ``rx`` and pitch ``ry`` [rad] (right-handed about the
+vehicle's x forward and y left), so a point at (x, y) of a body moves by
+``z + rx * y - ry * x``. The energy expressions of the paper (Eqs. 8-10: kinetic energy of
+the masses and inertias, potential energy of suspension and tyre springs, dissipation
+in their dampers) with these kinematics give M, K, C directly; the same description
+builds the Exudyn multibody model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+GRAVITY = 9.80665
+DOF_NAMES = ("z", "rx", "ry")
+
+
+def _positive(owner: str, name: str, value: float, allow_zero: bool = False) -> None:
+    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
+    if not ok:
+        raise ValueError(f"{owner}.{name} must be {'>= 0' if allow_zero else 'positive'}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body: mass [kg], roll and pitch inertia [kg m^2] about its reference point,
+    the DOFs it keeps (subset of z, rx, ry), and its reference point (x forward from the
+    vehicle reference, the front axle; height above the road, for placement only) [m]."""
+
+    name: str
+    mass: float
+    roll_inertia: float
+    pitch_inertia: float
+    dofs: tuple[str, ...]
+    x: float = 0.0
+    height: float = 1.0
+
+
+@dataclass(frozen=True)
+class Spring:
+    """A vertical spring-damper between a point of ``upper`` and the same (x, y) of
+    ``lower``: stiffness [N/m], damping [N s/m]."""
+
+    name: str
+    upper: str
+    lower: str
+    x: float
+    y: float
+    stiffness: float
+    damping: float
+
+
+@dataclass(frozen=True)
+class Tyre:
+    """A tyre under body ``body`` at (x, y) [m]: stiffness [N/m], damping [N s/m]."""
+
+    name: str
+    body: str
+    x: float
+    y: float
+    stiffness: float
+    damping: float
+
+
+@dataclass(frozen=True)
+class VehicleModel:
+    """The multibody description of a vehicle. A vehicle with no bodies is a set of
+    constant forces (``point_loads`` [N], one per tyre entry, downward)."""
+
+    name: str
+    bodies: tuple[Body, ...]
+    springs: tuple[Spring, ...]
+    tyres: tuple[Tyre, ...]
+    point_loads: tuple[float, ...] = ()
+
+    @property
+    def coordinates(self) -> list[tuple[str, str]]:
+        """(body, dof) of each generalized coordinate, in order."""
+        return [(b.name, d) for b in self.bodies for d in b.dofs]
+
+    def _row(self, body: str, x: float, y: float) -> np.ndarray:
+        """Vertical displacement of point (x, y) of ``body`` per generalized coordinate."""
+        row = np.zeros(len(self.coordinates))
+        b = next(b for b in self.bodies if b.name == body)
+        for i, (bn, d) in enumerate(self.coordinates):
+            if bn != body:
+                continue
+            row[i] = {"z": 1.0, "rx": y, "ry": -(x - b.x)}[d]
+        return row
+
+    def tyre_rows(self) -> np.ndarray:
+        """(n_tyres, n_coordinates): vertical displacement of each tyre's axle point."""
+        return np.array([self._row(t.body, t.x, t.y) for t in self.tyres]).reshape(len(self.tyres), -1)
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, C, K on rigid ground (tyres on a fixed road) [kg, N s/m, N/m and rotations]."""
+        n = len(self.coordinates)
+        M = np.zeros((n, n))
+        for i, (bn, d) in enumerate(self.coordinates):
+            b = next(b for b in self.bodies if b.name == bn)
+            M[i, i] = {"z": b.mass, "rx": b.roll_inertia, "ry": b.pitch_inertia}[d]
+        K = np.zeros((n, n))
+        C = np.zeros((n, n))
+        for s in self.springs:
+            r = self._row(s.upper, s.x, s.y) - self._row(s.lower, s.x, s.y)
+            K += s.stiffness * np.outer(r, r)
+            C += s.damping * np.outer(r, r)
+        for t, r in zip(self.tyres, self.tyre_rows(), strict=True):
+            K += t.stiffness * np.outer(r, r)
+            C += t.damping * np.outer(r, r)
+        return M, C, K
+
+    def natural_frequencies_hz(self) -> np.ndarray:
+        """Undamped natural frequencies on rigid ground [Hz], ascending."""
+        if not self.bodies:
+            return np.zeros(0)
+        M, _, K = self.matrices()
+        w2 = np.linalg.eigvals(np.linalg.solve(M, K)).real
+        return np.sort(np.sqrt(np.maximum(w2, 0.0))) / (2 * np.pi)
+
+    def modes(self) -> list[tuple[float, str]]:
+        """(frequency [Hz], dominant coordinate "body.dof") of each undamped mode, by the
+        coordinate holding most of the mode's kinetic energy."""
+        M, _, K = self.matrices()
+        import scipy.linalg as sla
+
+        w2, vec = sla.eigh(K, M)
+        out = []
+        names = [f"{b}.{d}" for b, d in self.coordinates]
+        for k in range(len(w2)):
+            energy = np.diag(M) * vec[:, k] ** 2
+            out.append((float(np.sqrt(w2[k]) / (2 * np.pi)), names[int(np.argmax(energy))]))
+        return out
+
+    def static_tyre_loads(self, gravity: float = GRAVITY) -> np.ndarray:
+        """Tyre loads at rest on rigid ground [N], downward on the road, from K a = f_gravity."""
+        if not self.bodies:
+            return np.array(self.point_loads, float)
+        M, _, K = self.matrices()
+        f = np.zeros(len(self.coordinates))
+        for i, (_, d) in enumerate(self.coordinates):
+            if d == "z":
+                f[i] = -M[i, i] * gravity
+        a = np.linalg.solve(K, f)
+        deflection = self.tyre_rows() @ a  # negative: the axle sinks
+        return -np.array([t.stiffness for t in self.tyres]) * deflection
+
+    @property
+    def total_weight(self) -> float:
+        return float(sum(b.mass for b in self.bodies) * GRAVITY + sum(self.point_loads))
+
+    @property
+    def width(self) -> float:
+        """Lateral extent of the tyres [m]."""
+        ys = [t.y for t in self.tyres]
+        return float(max(ys) - min(ys)) if ys else 0.0
