@@ -22,8 +22,13 @@ class SolverError(RuntimeError):
     """The time integration failed (Newton did not converge, or an explicit method blew up)."""
 
 
-def build_wheels(scenario: Scenario) -> tuple[Wheels, list[tuple[int, list[str]]]]:
-    """The tyres of all passes, and per pass the bodies whose nodes enter the coupling."""
+def build_wheels(scenario: Scenario, layout: str = "exudyn") -> tuple[Wheels, list[tuple[int, list[str]]]]:
+    """The tyres of all passes, and per pass the bodies whose nodes enter the coupling.
+
+    ``layout="exudyn"``: vehicle coordinates are the 6 coordinates of each tyre-carrying
+    body's Exudyn node; ``"linear"``: the linear model's generalized coordinates
+    (``VehicleModel.coordinates``), pass after pass.
+    """
     from vehicles.exudyn_build import tyre_coordinate_rows
 
     deck = DeckInterpolator(scenario.bridge)
@@ -36,7 +41,16 @@ def build_wheels(scenario: Scenario) -> tuple[Wheels, list[tuple[int, list[str]]
         tyre_bodies = [b.name for b in model.bodies if any(t.body == b.name for t in model.tyres)]
         coupling.append((p_index, tyre_bodies))
         loads = model.static_tyre_loads()
-        rows = tyre_coordinate_rows(model, tyre_bodies) if tyre_bodies else [[] for _ in model.tyres]
+        if layout == "linear":
+            rows = (
+                [[(i, v) for i, v in enumerate(r) if v != 0.0] for r in model.tyre_rows()]
+                if model.bodies
+                else [[] for _ in model.tyres]
+            )
+            width = len(model.coordinates)
+        else:
+            rows = tyre_coordinate_rows(model, tyre_bodies) if tyre_bodies else [[] for _ in model.tyres]
+            width = 6 * len(tyre_bodies)
         x_start = scenario.start_position(p)
         for t, load, row in zip(model.tyres, loads, rows, strict=True):
             names.append(f"{p.name}.{t.name}")
@@ -55,7 +69,7 @@ def build_wheels(scenario: Scenario) -> tuple[Wheels, list[tuple[int, list[str]]
             ys.append(y)
             track.append("right" if t.y < 0 else "left")
             row_entries.append([(offset + i, v) for i, v in row])
-        offset += 6 * len(tyre_bodies)
+        offset += width
         blocks.append(tyre_bodies)
     B = np.zeros((len(names), offset))
     for w, entries in enumerate(row_entries):
@@ -67,7 +81,7 @@ def build_wheels(scenario: Scenario) -> tuple[Wheels, list[tuple[int, list[str]]
     return wheels, coupling
 
 
-def _check_road(scenario: Scenario, wheels: Wheels, end_time: float) -> None:
+def check_road(scenario: Scenario, wheels: Wheels, end_time: float) -> None:
     lo, hi = scenario.road.x_range
     x_first = wheels.x0
     x_last = wheels.x0 + wheels.velocity * end_time
@@ -93,7 +107,7 @@ def run_exudyn(scenario: Scenario) -> Result:
     end_time = scenario.end_time(bridge_length)
     n_steps = int(round(end_time / h))
     wheels, coupling = build_wheels(scenario)
-    _check_road(scenario, wheels, n_steps * h)
+    check_road(scenario, wheels, n_steps * h)
     tables = ContactTables(modal, scenario.road, wheels, h, n_steps)
 
     SC = exu.SystemContainer()
@@ -139,9 +153,9 @@ def run_exudyn(scenario: Scenario) -> Result:
         for key, v in (("q", ovt.Coordinates), ("dq", ovt.Coordinates_t), ("ddq", ovt.Coordinates_tt))
     }
     vsensors = [
-        (
-            mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=ovt.Coordinates, storeInternal=True)),
-            mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=ovt.Coordinates_t, storeInternal=True)),
+        tuple(
+            mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=v, storeInternal=True))
+            for v in (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         )
         for _, _, node in vehicle_nodes
     ]
@@ -182,16 +196,53 @@ def run_exudyn(scenario: Scenario) -> Result:
         )
     q, dq, ddq = (data[k][: n_steps + 1, 1:] for k in ("q", "dq", "ddq"))
     t = t[: n_steps + 1]
-    ys, dys = [], []
-    for sq, sdq in vsensors:
-        ys.append(mbs.GetSensorStoredData(sq)[: n_steps + 1, 1:])
-        dys.append(mbs.GetSensorStoredData(sdq)[: n_steps + 1, 1:])
-    y = np.hstack(ys) if ys else np.zeros((len(t), 0))
-    dy = np.hstack(dys) if dys else np.zeros((len(t), 0))
-    return _result(scenario, tables, t, q, dq, ddq, y, dy, wall, integ.name, exu.__version__)
+    series = [[mbs.GetSensorStoredData(k)[: n_steps + 1, 1:] for k in triple] for triple in vsensors]
+    y, dy, ddy = (np.hstack([s_[i] for s_ in series]) if series else np.zeros((len(t), 0)) for i in range(3))
+    columns = _vehicle_columns(scenario, vehicle_nodes)
+    return make_result(
+        scenario,
+        tables,
+        t,
+        q,
+        dq,
+        ddq,
+        y,
+        dy,
+        ddy,
+        columns,
+        wall,
+        integ.name,
+        {"engine": "exudyn", "exudyn": exu.__version__},
+    )
 
 
-def _result(scenario, tables, t, q, dq, ddq, y, dy, wall, integrator_name, exudyn_version) -> Result:
+_COORDINATE = {"z": 2, "rx": 3, "ry": 4}
+
+
+def _vehicle_columns(scenario, vehicle_nodes) -> list[tuple[str, str, int]]:
+    """(channel stem, unit, column in y) of each vehicle DOF, Exudyn node layout."""
+    out = []
+    for k, (pname, body, _) in enumerate(vehicle_nodes):
+        p = next(p for p in scenario.passes if p.name == pname)
+        b = next(b for b in p.vehicle.model().bodies if b.name == body)
+        out += [(f"{pname}.{body}.{d}", "m" if d == "z" else "rad", 6 * k + _COORDINATE[d]) for d in b.dofs]
+    return out
+
+
+def linear_vehicle_columns(scenario) -> list[tuple[str, str, int]]:
+    """The same for the linear-model layout (reference engine)."""
+    out, offset = [], 0
+    for p in scenario.passes:
+        coords = p.vehicle.model().coordinates
+        out += [(f"{p.name}.{b}.{d}", "m" if d == "z" else "rad", offset + i) for i, (b, d) in enumerate(coords)]
+        offset += len(coords)
+    return out
+
+
+def make_result(
+    scenario, tables, t, q, dq, ddq, y, dy, ddy, vehicle_columns, wall, integrator_name, engine: dict
+) -> Result:
+    """Named channels from state histories: shared by every engine."""
     modal = scenario.bridge
     channels, units = {}, {}
     for o in scenario.observe:
@@ -210,6 +261,9 @@ def _result(scenario, tables, t, q, dq, ddq, y, dy, wall, integrator_name, exudy
         ):
             channels[f"{name}.{quantity}"] = -(series @ phi[0])  # downward positive
             units[f"{name}.{quantity}"] = unit
+    for stem, unit, col in vehicle_columns:  # vehicle DOFs: upward / right-handed positive
+        channels[f"{stem}.displacement"], units[f"{stem}.displacement"] = y[:, col], unit
+        channels[f"{stem}.acceleration"], units[f"{stem}.acceleration"] = ddy[:, col], f"{unit}/s^2"
     loads = tables.loads_history(q, dq, y, dy, scenario.tyre_lift_off)
     for j, wname in enumerate(tables.wheels.names):
         channels[f"{wname}.load"] = loads[:, j]
@@ -226,7 +280,7 @@ def _result(scenario, tables, t, q, dq, ddq, y, dy, wall, integrator_name, exudy
     import scipy
 
     meta = {
-        "engine": "exudyn",
+        "engine": engine["engine"],
         "integrator": integrator_name,
         "step_size": scenario.step_size,
         "n_steps": len(t) - 1,
@@ -238,7 +292,7 @@ def _result(scenario, tables, t, q, dq, ddq, y, dy, wall, integrator_name, exudy
         "newton_tolerance": scenario.newton_tolerance,
         "wall_time_s": wall,
         "versions": {
-            "exudyn": exudyn_version,
+            **{k: v for k, v in engine.items() if k != "engine"},
             "numpy": np.__version__,
             "scipy": scipy.__version__,
             "python": platform.python_version(),

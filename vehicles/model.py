@@ -98,8 +98,9 @@ class VehicleModel:
         """(n_tyres, n_coordinates): vertical displacement of each tyre's axle point."""
         return np.array([self._row(t.body, t.x, t.y) for t in self.tyres]).reshape(len(self.tyres), -1)
 
-    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """M, C, K on rigid ground (tyres on a fixed road) [kg, N s/m, N/m and rotations]."""
+    def matrices(self, tyres: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, C, K on rigid ground (tyres on a fixed road) [kg, N s/m, N/m and rotations];
+        ``tyres=False`` leaves the tyres out (the suspension alone)."""
         n = len(self.coordinates)
         M = np.zeros((n, n))
         for i, (bn, d) in enumerate(self.coordinates):
@@ -111,7 +112,7 @@ class VehicleModel:
             r = self._row(s.upper, s.x, s.y) - self._row(s.lower, s.x, s.y)
             K += s.stiffness * np.outer(r, r)
             C += s.damping * np.outer(r, r)
-        for t, r in zip(self.tyres, self.tyre_rows(), strict=True):
+        for t, r in zip(self.tyres, self.tyre_rows(), strict=True) if tyres else ():
             K += t.stiffness * np.outer(r, r)
             C += t.damping * np.outer(r, r)
         return M, C, K

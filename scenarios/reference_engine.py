@@ -1,0 +1,132 @@
+"""The paper's own scheme as an engine independent of Exudyn (paper Sec. 2, Appendix A).
+
+Modal bridge equations (diagonal: q'' + 2 zeta omega q' + omega^2 q = -Phi_w^T P) and each
+vehicle's linear equations (M a'' + C a' + K a = B^T (P - W), suspension only in C, K),
+integrated with Newmark beta = 1/4, gamma = 1/2. Within each step the accelerations are
+iterated (paper steps 1-3): from the assumed accelerations at t + h, Newmark gives
+displacements and velocities; the wheel loads follow from the contact kernel
+(``scenarios.contact``, shared with the Exudyn engine); the bridge equations are solved
+exactly per mode and the vehicle's through its factored effective matrix; the iteration
+stops when the largest relative change of the accelerations is below ``tolerance`` (the
+paper uses 1e-3). One iteration costs O(modes x wheels).
+"""
+
+from __future__ import annotations
+
+import time as _time
+
+import numpy as np
+import scipy.linalg as sla
+
+from .contact import ContactTables
+from .result import Result
+from .scenario import Scenario
+
+BETA, GAMMA = 0.25, 0.5
+DEFAULT_TOLERANCE = 1e-10  # [-]: far below the paper's 1e-3, so the reference is the converged Newmark solution
+MAX_ITERATIONS = 100
+
+
+class ReferenceDivergence(RuntimeError):
+    """The staggered iteration did not converge within MAX_ITERATIONS."""
+
+
+def run_reference(scenario: Scenario, tolerance: float = DEFAULT_TOLERANCE) -> Result:
+    from bridge_ffrf.deck import DeckInterpolator
+
+    from .exudyn_engine import build_wheels, check_road, linear_vehicle_columns, make_result
+
+    if not 0 < tolerance < 1:
+        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
+    modal = scenario.bridge
+    h = scenario.step_size
+    deck = DeckInterpolator(modal)
+    n_steps = int(round(scenario.end_time(deck.x_range[1] - deck.x_range[0]) / h))
+    wheels, _ = build_wheels(scenario, layout="linear")
+    check_road(scenario, wheels, n_steps * h)
+    tables = ContactTables(modal, scenario.road, wheels, h, n_steps)
+    lift = scenario.tyre_lift_off
+
+    # bridge: diagonal effective mass of Newmark
+    om2 = modal.omega**2
+    d = modal.modal_damping
+    bridge_eff = 1.0 + GAMMA * h * d + BETA * h**2 * om2
+    # vehicles: block-diagonal linear models
+    blocks = [p.vehicle.model().matrices(tyres=False) for p in scenario.passes if p.vehicle.model().bodies]
+    n_y = wheels.B.shape[1]
+    My, Cy, Ky = (sla.block_diag(*[b[i] for b in blocks]) if blocks else np.zeros((0, 0)) for i in range(3))
+    lu = sla.lu_factor(My + GAMMA * h * Cy + BETA * h**2 * Ky) if n_y else None
+
+    m = modal.n_modes
+    q = np.zeros((n_steps + 1, m))
+    dq = np.zeros_like(q)
+    ddq = np.zeros_like(q)
+    y = np.zeros((n_steps + 1, n_y))
+    dy = np.zeros_like(y)
+    ddy = np.zeros_like(y)
+    iterations = 0
+
+    def accelerations(t, qn, dqn, yn, dyn):
+        fq, fy = tables.generalized_forces(t, qn, dqn, yn, dyn, lift)
+        aq = fq - d * dqn - om2 * qn
+        ay = sla.lu_solve(lu, fy - Cy @ dyn - Ky @ yn) if n_y else np.zeros(0)
+        return aq, ay
+
+    # initial accelerations from the initial state (static equilibrium: zero in practice)
+    ddq[0], ay0 = accelerations(0.0, q[0], dq[0], y[0], dy[0])
+    if n_y:
+        ddy[0] = np.linalg.solve(My, tables.generalized_forces(0.0, q[0], dq[0], y[0], dy[0], lift)[1])
+    wall = _time.perf_counter()
+    for n in range(n_steps):
+        t = (n + 1) * h
+        qp = q[n] + h * dq[n] + h**2 * (0.5 - BETA) * ddq[n]
+        dqp = dq[n] + h * (1 - GAMMA) * ddq[n]
+        yp = y[n] + h * dy[n] + h**2 * (0.5 - BETA) * ddy[n]
+        dyp = dy[n] + h * (1 - GAMMA) * ddy[n]
+        aq, ay = ddq[n].copy(), ddy[n].copy()  # Step 1: assume the accelerations at t + h
+        for it in range(MAX_ITERATIONS):
+            qn, dqn = qp + BETA * h**2 * aq, dqp + GAMMA * h * aq
+            yn, dyn = yp + BETA * h**2 * ay, dyp + GAMMA * h * ay
+            fq, fy = tables.generalized_forces(t, qn, dqn, yn, dyn, lift)  # Step 2: wheel loads
+            # bridge and vehicle equations solved for the accelerations with the loads held
+            new_aq = (fq - d * dqp - om2 * qp) / bridge_eff
+            new_ay = sla.lu_solve(lu, fy - Cy @ dyp - Ky @ yp) if n_y else ay
+            change = max(_relative_change(new_aq, aq), _relative_change(new_ay, ay))  # Step 3
+            aq, ay = new_aq, new_ay
+            if change < tolerance:
+                break
+        else:
+            raise ReferenceDivergence(
+                f"reference engine: no convergence at t = {t:.6g} s (step {n + 1} of {n_steps}) after "
+                f"{MAX_ITERATIONS} iterations (last change {change:.3g}); reduce step_size"
+            )
+        iterations += it + 1
+        ddq[n + 1], ddy[n + 1] = aq, ay
+        q[n + 1], dq[n + 1] = qp + BETA * h**2 * aq, dqp + GAMMA * h * aq
+        y[n + 1], dy[n + 1] = yp + BETA * h**2 * ay, dyp + GAMMA * h * ay
+    wall = _time.perf_counter() - wall
+    times = h * np.arange(n_steps + 1)
+    result = make_result(
+        scenario,
+        tables,
+        times,
+        q,
+        dq,
+        ddq,
+        y,
+        dy,
+        ddy,
+        linear_vehicle_columns(scenario),
+        wall,
+        "newmark (staggered, iterated)",
+        {"engine": "reference"},
+    )
+    result.metadata.update({"tolerance": tolerance, "iterations_per_step": iterations / max(n_steps, 1)})
+    return result
+
+
+def _relative_change(new: np.ndarray, old: np.ndarray) -> float:
+    if new.size == 0:
+        return 0.0
+    scale = max(np.abs(new).max(), 1e-300)
+    return float(np.abs(new - old).max() / scale)
