@@ -66,16 +66,11 @@ def run_reference(scenario: Scenario, tolerance: float = DEFAULT_TOLERANCE) -> R
     ddy = np.zeros_like(y)
     iterations = 0
 
-    def accelerations(t, qn, dqn, yn, dyn):
-        fq, fy = tables.generalized_forces(t, qn, dqn, yn, dyn, lift)
-        aq = fq - d * dqn - om2 * qn
-        ay = sla.lu_solve(lu, fy - Cy @ dyn - Ky @ yn) if n_y else np.zeros(0)
-        return aq, ay
-
     # initial accelerations from the initial state (static equilibrium: zero in practice)
-    ddq[0], ay0 = accelerations(0.0, q[0], dq[0], y[0], dy[0])
+    fq0, fy0 = tables.generalized_forces(0.0, q[0], dq[0], y[0], dy[0], lift)
+    ddq[0] = fq0 - d * dq[0] - om2 * q[0]
     if n_y:
-        ddy[0] = np.linalg.solve(My, tables.generalized_forces(0.0, q[0], dq[0], y[0], dy[0], lift)[1])
+        ddy[0] = np.linalg.solve(My, fy0 - Cy @ dy[0] - Ky @ y[0])
     wall = _time.perf_counter()
     for n in range(n_steps):
         t = (n + 1) * h
@@ -84,7 +79,7 @@ def run_reference(scenario: Scenario, tolerance: float = DEFAULT_TOLERANCE) -> R
         yp = y[n] + h * dy[n] + h**2 * (0.5 - BETA) * ddy[n]
         dyp = dy[n] + h * (1 - GAMMA) * ddy[n]
         aq, ay = ddq[n].copy(), ddy[n].copy()  # Step 1: assume the accelerations at t + h
-        for it in range(MAX_ITERATIONS):
+        for it in range(MAX_ITERATIONS):  # noqa: B007 (it counts the iterations, used below)
             qn, dqn = qp + BETA * h**2 * aq, dqp + GAMMA * h * aq
             yn, dyn = yp + BETA * h**2 * ay, dyp + GAMMA * h * ay
             fq, fy = tables.generalized_forces(t, qn, dqn, yn, dyn, lift)  # Step 2: wheel loads
