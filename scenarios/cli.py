@@ -124,6 +124,78 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _paper_crossing(n_modes: int = 120, bearings: str = "elastomeric", section: str = "WO"):
+    from bridge_ffrf import reduce_bridge
+    from bridge_ffrf.paper import paper_bridge
+    from vehicles import paper_truck
+
+    from .road import Road
+    from .scenario import Scenario, VehiclePass
+
+    return Scenario(
+        bridge=reduce_bridge(paper_bridge(bearings, section), n_modes=n_modes),
+        road=Road.paper(seed=0),
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
+        observe=["Node11", "Node74", "A1_G1"],
+    )
+
+
+def _cmd_integrators(args: argparse.Namespace) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .integrators import INTEGRATORS
+    from .studies import integrator_report, plot_work_precision, report_csv, report_markdown
+
+    sc = _load_scenario(args.scenario) if args.scenario else _paper_crossing()
+    labels = list(INTEGRATORS) + ["reference"]
+    rows = integrator_report(sc, labels, args.steps, args.reference_step)
+    args.out.mkdir(parents=True, exist_ok=True)
+    command = (
+        "vbi integrators "
+        + (str(args.scenario) if args.scenario else "")
+        + f" --steps {' '.join(f'{h:g}' for h in args.steps)} --reference-step {args.reference_step:g}"
+    )
+    (args.out / "integrators.md").write_text(
+        "# Integrator report\n\n" + report_markdown(rows, command.replace("  ", " "))
+    )
+    (args.out / "integrators.csv").write_text(report_csv(rows))
+    axes = plot_work_precision(rows)
+    axes[1].set_title(
+        "work-precision, paper crossing" if not args.scenario else f"work-precision, {args.scenario.name}"
+    )
+    axes[0].figure.tight_layout()
+    axes[0].figure.savefig(args.out / "work_precision.png", dpi=110)
+    for name in ("integrators.md", "integrators.csv", "work_precision.png"):
+        print(f"wrote {args.out / name}")
+    return 0
+
+
+def _cmd_convergence(args: argparse.Namespace) -> int:
+    from bridge_ffrf import reduce_bridge
+    from bridge_ffrf.paper import paper_bridge
+
+    from .studies import convergence_markdown, convergence_study
+
+    base = _paper_crossing(n_modes=10)
+    full = reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=max(args.modes))
+
+    def scenario_for(h, n):
+        return base.with_(bridge=full.truncated(n), step_size=h)
+
+    study = convergence_study(scenario_for, sorted(args.steps, reverse=True), sorted(args.modes))
+    args.out.mkdir(parents=True, exist_ok=True)
+    command = (
+        f"vbi convergence --steps {' '.join(f'{h:g}' for h in args.steps)} "
+        f"--modes {' '.join(str(m) for m in args.modes)}"
+    )
+    text = convergence_markdown(study, full, command)
+    (args.out / "convergence.md").write_text(text)
+    print(text)
+    print(f"wrote {args.out / 'convergence.md'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="vbi", description="Vehicle-bridge interaction on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -145,6 +217,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", default="exudyn")
     p.add_argument("--out", type=Path, help="default: vbi-output/<file stem>.npz")
     p.set_defaults(func=_cmd_run)
+    p = sub.add_parser("integrators", help="every integrator over a step ladder against a converged solution")
+    p.add_argument("scenario", type=Path, nargs="?", help="scenario file; default: the paper crossing (ELASTO-WO)")
+    p.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4])
+    p.add_argument("--reference-step", type=float, default=1.25e-4)
+    p.add_argument("--out", type=Path, default=Path("vbi-output") / "integrators")
+    p.set_defaults(func=_cmd_integrators)
+    p = sub.add_parser("convergence", help="the paper crossing's metrics over step sizes and mode counts")
+    p.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4])
+    p.add_argument("--modes", type=int, nargs="+", default=[30, 60, 90, 120, 160, 200, 240])
+    p.add_argument("--out", type=Path, default=Path("vbi-output") / "convergence")
+    p.set_defaults(func=_cmd_convergence)
     return parser
 
 

@@ -270,13 +270,21 @@ def make_result(
         units[f"{wname}.load"] = "N"
     direct_nodes = np.unique(modal.reaction_direct_node[modal.reaction_direct_node >= 0])
     nodal = tables.nodal_vertical_forces(loads, direct_nodes) if len(direct_nodes) else None
+    # quasi-static state: the static wheel loads at each instant, the bridge at rest under them
+    static_loads = np.broadcast_to(tables.wheels.static_load, loads.shape)
+    q_static = -np.einsum("twm,tw->tm", tables.phi, static_loads) / modal.omega**2
+    nodal_static = tables.nodal_vertical_forces(static_loads, direct_nodes) if len(direct_nodes) else None
     for b, bname in enumerate(modal.bearing_names):
         r = modal.reaction_static[b, 2] + q @ modal.reaction_modal[b, 2, :]
+        rs = modal.reaction_static[b, 2] + q_static @ modal.reaction_modal[b, 2, :]
         d = modal.reaction_direct_node[b, 2]
         if d >= 0:
-            r = r - nodal[:, int(np.searchsorted(direct_nodes, d))]
+            col = int(np.searchsorted(direct_nodes, d))
+            r = r - nodal[:, col]
+            rs = rs - nodal_static[:, col]
         channels[f"{bname}.reaction"] = r
-        units[f"{bname}.reaction"] = "N"
+        channels[f"{bname}.reaction_quasistatic"] = rs
+        units[f"{bname}.reaction"] = units[f"{bname}.reaction_quasistatic"] = "N"
     import scipy
 
     meta = {

@@ -18,7 +18,9 @@ class Result:
     Channels are named ``"<point>.displacement"``, ``"<point>.velocity"``,
     ``"<point>.acceleration"`` (vertical, downward positive), ``"<vehicle>.<wheel>.load"``
     (tyre force on the road, compression positive) and ``"<bearing>.reaction"`` (vertical
-    force on the bridge, upward positive, self-weight included), and per vehicle body DOF
+    force on the bridge, upward positive, self-weight included), ``"<bearing>.reaction_quasistatic"``
+    (the same with the vehicles' static wheel loads at their current positions and the bridge
+    at rest: subtract it for the paper's dynamic component), and per vehicle body DOF
     ``"<vehicle>.<body>.<z|rx|ry>.displacement"`` / ``.acceleration`` (deviation from static
     equilibrium, upward and right-handed positive). ``units`` gives each
     channel's unit; ``metadata`` the scenario description, integrator, step, seed, versions.

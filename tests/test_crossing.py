@@ -249,3 +249,24 @@ def test_solver_failure_states_time_and_step(paper_modal, integrator, tolerance)
     )
     with pytest.raises(SolverError, match=integrator + r".*t = .* s \(step \d+ of 500, step size 0.001 s\)"):
         run(sc)
+
+
+def test_quasistatic_reaction_of_a_slow_force_equals_the_reaction():
+    """A force crawling over a damped bridge is quasi-static: both channels agree."""
+    modal = reduce_bridge(
+        beam_bridge([20.0, 20.0], EI, MASS, 4), n_modes=22, guyan=False, damping_ratios=(0.3, 0.3), cache=False
+    )
+    sc = Scenario(
+        bridge=modal,
+        road=Road.smooth(),
+        step_size=5e-3,
+        duration=4.0,
+        observe=[],
+        passes=[VehiclePass(MovingForce(1e5), speed=0.5, start_position=2.0, name="F")],
+    )
+    r = run(sc)
+    late = r.time > 1.0  # the start-up transient has decayed by e^-7
+    for b in ("support0", "support1", "support2"):
+        dyn = (r[f"{b}.reaction"] - r[f"{b}.reaction_quasistatic"])[late]
+        # what remains is the viscous lag (2 zeta / omega) dR/dt ~ 60 N = 6e-4 of the force
+        assert np.abs(dyn).max() < 2e-3 * 1e5, b

@@ -1,0 +1,50 @@
+"""Study layer: metrics, the integrator report, convergence bookkeeping."""
+
+import numpy as np
+import pytest
+
+from bridge_ffrf import reduce_bridge
+from bridge_ffrf.paper import paper_bridge
+from scenarios import Road, Scenario, VehiclePass
+from scenarios.studies import METRICS, converged_choice, integrator_report, metric_errors, report_csv, report_markdown
+from vehicles import paper_truck
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory):
+    modal = reduce_bridge(paper_bridge("pin", "WO"), n_modes=30, cache_dir=tmp_path_factory.mktemp("c"))
+    return Scenario(
+        bridge=modal,
+        road=Road.paper(seed=0),
+        duration=1.5,
+        observe=["Node11", "Node74", "A1_G1"],
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
+    )
+
+
+def test_integrator_report_rows_and_failures(scenario):
+    rows = integrator_report(scenario, ["newmark", "rk44", "reference"], [2e-3], 1e-3, progress=lambda *_: None)
+    status = {r.label: r.status for r in rows}
+    assert status["newmark"] == "ok" and status["reference"] == "ok"
+    assert status["rk44"].startswith("failed")  # reported, not raised
+    newmark = next(r for r in rows if r.label == "newmark")
+    reference = next(r for r in rows if r.label == "reference")
+    # the same scheme at the same step: Exudyn's Newmark and the reference agree (1e-4 bound)
+    for m in METRICS:
+        assert newmark.errors[m] == pytest.approx(reference.errors[m], abs=1e-4)
+    md, csv = report_markdown(rows, "vbi integrators"), report_csv(rows)
+    assert "| rk44 | 0.002 | failed" in md and csv.count("\n") == 4
+
+
+def test_metric_errors_and_converged_choice():
+    base = dict.fromkeys(METRICS, 100.0)
+    assert metric_errors(dict(base, ovl_Node11=100.3), base)["ovl_Node11"] == pytest.approx(0.3)  # dB
+    assert metric_errors(dict(base, peak_wheel_load=101.0), base)["peak_wheel_load"] == pytest.approx(0.01)
+    ladder = [
+        (4, dict(base, peak_wheel_load=110.0)),
+        (2, dict(base, peak_wheel_load=100.5)),
+        (1, dict(base, peak_wheel_load=100.2)),
+        (0.5, base),
+    ]
+    assert converged_choice(ladder) == 2  # from 2 on, every entry within 1 % of the finest
+    assert np.isfinite(list(base.values())).all()
