@@ -228,10 +228,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", type=int, nargs="+", default=[30, 60, 90, 120, 160, 200, 240])
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "convergence")
     p.set_defaults(func=_cmd_convergence)
+    sub.add_parser("paper", help="the paper's eight-case study: tables, figures, comparison (vbi paper --help)")
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "paper":  # the study has its own parser (also `python -m scenarios.paper`)
+        from .paper import main as paper_main
+
+        return paper_main(argv[1:])
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

@@ -1,0 +1,76 @@
+"""The paper study: a shortened version checked against a reviewed reference file, and the
+study machinery (tables, figures, comparison, samples)."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from scenarios.paper import CASES, SCALARS, SHORT, run_study
+
+REFERENCE = Path(__file__).parent / "reference" / "paper_study_short.json"
+
+
+@pytest.fixture(scope="module")
+def short_study(tmp_path_factory):
+    # module scope runs before the per-test isolation of conftest.py: isolate the cache here
+    # (the worker processes inherit the environment)
+    out = tmp_path_factory.mktemp("paper")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("VBI_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
+        summary = run_study(out, SHORT, save_results=True, progress=lambda *_: None)
+    return out, summary
+
+
+def test_short_study_regression(short_study):
+    """Named metrics of the shortened study against the reviewed reference file.
+
+    Regenerate on purpose only: ``python tests/test_paper_study.py``, then review the diff.
+    """
+    assert REFERENCE.exists(), "missing reference file: regenerate it on purpose and review"
+    reference = json.loads(REFERENCE.read_text())
+    _, summary = short_study
+    for case in CASES:
+        for metric in SCALARS:
+            # 1e-6: deterministic runs; differences come from BLAS summation order only
+            assert summary[case][metric] == pytest.approx(reference[case][metric], rel=1e-6, abs=1e-9), (case, metric)
+
+
+def test_study_writes_every_table_figure_and_result(short_study):
+    out, _ = short_study
+    for name in ("summary.csv", "summary.md", "comparison.md", "study.json"):
+        assert (out / name).stat().st_size > 0
+    figures = sorted(p.name for p in out.glob("fig*.png"))
+    assert [f[:5] for f in figures] == ["fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13"]
+    assert len(list((out / "results").glob("*.npz"))) == len(CASES)
+    text = (out / "comparison.md").read_text()
+    assert text.count("reproduced") >= 5  # every conclusion is reported either way
+    rows = (out / "summary.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + len(CASES)
+
+
+def test_samples_give_mean_and_spread(tmp_path):
+    import dataclasses
+
+    settings = dataclasses.replace(SHORT, samples=2, duration=1.2)
+    summary = run_study(tmp_path, settings, save_results=False, progress=lambda *_: None)
+    s = summary["ELASTO-WO-B"]
+    assert s["samples"] == 2 and s["ovl_Node74_std"] > 0  # two roughness samples differ
+    assert np.isfinite(s["rms_dyn_A1_G1_std"])
+
+
+def test_bad_settings():
+    import dataclasses
+
+    with pytest.raises(ValueError, match="samples"):
+        dataclasses.replace(SHORT, samples=0)
+
+
+if __name__ == "__main__":
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        summary = run_study(Path(d), SHORT, save_results=False)
+    REFERENCE.write_text(json.dumps({c: {m: summary[c][m] for m in SCALARS} for c in CASES}, indent=1) + "\n")
+    print(f"wrote {REFERENCE}")
