@@ -19,13 +19,18 @@ class Integrator:
     order: int
     spectral_radius: float | None = None
     description: str = ""
+    newmark: tuple[float, float] | None = None  # (beta, gamma): Exudyn's own Newmark scheme
 
     def configure(self, settings) -> None:
         ga = settings.timeIntegration.generalizedAlpha
         if self.solver == "GeneralizedAlpha":
-            ga.useNewmark = False
-            ga.spectralRadius = self.spectral_radius
             ga.computeInitialAccelerations = True
+            if self.newmark is not None:
+                ga.useNewmark = True
+                ga.newmarkBeta, ga.newmarkGamma = self.newmark
+            else:
+                ga.useNewmark = False
+                ga.spectralRadius = self.spectral_radius
 
 
 INTEGRATORS: dict[str, Integrator] = {
@@ -51,7 +56,27 @@ INTEGRATORS: dict[str, Integrator] = {
     "trapezoidal-index2": Integrator(
         "trapezoidal-index2", "TrapezoidalIndex2", True, 2, None, "Exudyn's trapezoidal rule with index-2 constraints"
     ),
+    "newmark-exudyn": Integrator(
+        "newmark-exudyn",
+        "GeneralizedAlpha",
+        True,
+        2,
+        None,
+        "Exudyn's own Newmark implementation, beta = 1/4, gamma = 1/2",
+        (0.25, 0.5),
+    ),
+    "newmark-damped": Integrator(
+        "newmark-damped",
+        "GeneralizedAlpha",
+        True,
+        1,
+        None,
+        "Newmark beta = 0.3025, gamma = 0.6: numerically damped, first order (gamma > 1/2)",
+        (0.3025, 0.6),
+    ),
     "rk44": Integrator("rk44", "RK44", False, 4, None, "classical explicit Runge-Kutta 4"),
+    "rk67": Integrator("rk67", "RK67", False, 6, None, "explicit Runge-Kutta 6(7)"),
+    "explicit-euler": Integrator("explicit-euler", "ExplicitEuler", False, 1, None, "explicit Euler"),
 }
 
 

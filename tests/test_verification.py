@@ -90,8 +90,17 @@ def test_sprung_mass_against_the_semi_analytical_solution(engine):
     assert np.abs(a[inner] - a_ref[inner]).max() < 5e-3 * np.abs(a_ref).max()
 
 
-@pytest.mark.parametrize("engine", ["exudyn", "reference"])
-def test_newmark_is_second_order(engine):
+@pytest.mark.parametrize(
+    "engine, integrator",
+    [
+        ("reference", "newmark"),
+        ("exudyn", "newmark"),
+        ("exudyn", "generalized-alpha"),
+        ("exudyn", "newmark-exudyn"),
+        ("exudyn", "trapezoidal-index2"),
+    ],
+)
+def test_second_order_integrators(engine, integrator):
     # 3 modes (highest 16 Hz): omega_max h <= 0.4 keeps the ladder in the asymptotic regime
     # (with 6 modes, 63 Hz at 4 ms is not, and the observed order wanders to 1.4)
     modal = reduce_bridge(beam_bridge([L], EI, MASS, 20), n_modes=3, damping_ratios=(0, 0), cache=False)
@@ -99,12 +108,13 @@ def test_newmark_is_second_order(engine):
     for ch in ("span1_mid.displacement", "m.mass.z.displacement"):
         errors = []
         for h in (4e-3, 2e-3, 1e-3):
-            r = run(sprung_mass_scenario(h, modal, duration=1.0), engine=engine)
+            sc = sprung_mass_scenario(h, modal, duration=1.0)
+            r = run(sc.with_(integrator=integrator) if engine == "exudyn" else sc, engine=engine)
             ref = np.interp(r.time, fine.time, fine[ch])
             errors.append(np.sqrt(np.mean((r[ch] - ref) ** 2)))
         orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-        # Newmark average acceleration: order 2 in an RMS norm over the whole trajectory
-        # (measured 1.94-2.02 for both engines and both channels)
+        # every registered second-order implicit scheme: order 2 in an RMS norm over the whole
+        # trajectory (measured 1.94-2.02 for Newmark in both engines and both channels)
         assert np.all((orders > 1.85) & (orders < 2.15)), (ch, orders)
 
 
@@ -130,3 +140,25 @@ def test_two_span_amplification_converges_with_modes():
     # measured 1.1184, 1.1252, 1.1374, 1.1390, 1.13901 for 2, 4, 8, 16, 24 modes
     assert changes[-2] < 5e-3 * daf[-1]  # 8 -> 16 modes: < 0.5 %
     assert changes[-1] < 1e-4 * daf[-1]  # 16 -> 24 modes: < 0.01 %
+
+
+@pytest.mark.parametrize("name", ["rk44", "rk67", "explicit-euler"])
+def test_explicit_methods_are_reported_not_crashing(name):
+    from scenarios.exudyn_engine import SolverError
+
+    sc = sprung_mass_scenario(1e-3, duration=0.05)
+    with pytest.raises(SolverError, match=name):
+        run(sc.with_(integrator=name))
+
+
+def test_damped_newmark_is_first_order():
+    """gamma > 1/2 damps numerically and costs an order (Hughes, The FEM, 2000, Sec. 9.1)."""
+    modal = reduce_bridge(beam_bridge([L], EI, MASS, 20), n_modes=3, damping_ratios=(0, 0), cache=False)
+    fine = run(sprung_mass_scenario(1.25e-4, modal, duration=1.0), engine="reference")
+    errors = []
+    for h in (4e-3, 2e-3, 1e-3):
+        r = run(sprung_mass_scenario(h, modal, duration=1.0).with_(integrator="newmark-damped"))
+        ref = np.interp(r.time, fine.time, fine["m.mass.z.displacement"])
+        errors.append(np.sqrt(np.mean((r["m.mass.z.displacement"] - ref) ** 2)))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all((orders > 0.8) & (orders < 1.3)), orders
