@@ -196,6 +196,45 @@ def _cmd_convergence(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import json
+    import runpy
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .sweep import SweepSpec, aggregate, plot_metric, sweep
+
+    if not args.spec.exists():
+        raise ValueError(f"sweep file {args.spec} does not exist")
+    ns = runpy.run_path(str(args.spec), run_name="vbi_sweep")
+    spec = ns.get("spec")
+    if not isinstance(spec, SweepSpec):
+        raise ValueError(f"{args.spec} must define 'spec', a scenarios.sweep.SweepSpec")
+    store = args.store or Path("vbi-output") / "sweeps" / spec.name
+    records = sweep(
+        spec,
+        store,
+        executor="dask" if args.scheduler else args.executor,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        save_results=not args.no_results,
+    )
+    by = [k for k in spec.grid] or [None]
+    summary = {str(b): aggregate(records, b) for b in by}
+    (Path(store) / "aggregate.json").write_text(json.dumps(summary, indent=1, default=str))
+    for b in by:
+        if b is None:
+            continue
+        for m in spec.metrics:
+            ax = plot_metric(records, b, m)
+            ax.figure.tight_layout()
+            ax.figure.savefig(Path(store) / f"{m.replace(':', '_')}_vs_{b}.png", dpi=100)
+            matplotlib.pyplot.close(ax.figure)
+    print(f"{len(records)} cases in {store}; aggregate.json and plots written")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="vbi", description="Vehicle-bridge interaction on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -228,6 +267,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", type=int, nargs="+", default=[30, 60, 90, 120, 160, 200, 240])
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "convergence")
     p.set_defaults(func=_cmd_convergence)
+    p = sub.add_parser("sweep", help="a parameter sweep (a Python file defining `spec`), resumable")
+    p.add_argument("spec", type=Path)
+    p.add_argument("--store", type=Path, help="default: vbi-output/sweeps/<spec.name>")
+    p.add_argument("--executor", choices=["process", "serial"], default="process")
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (runs the cases there)")
+    p.add_argument("--no-results", action="store_true", help="store metrics only, not every Result")
+    p.set_defaults(func=_cmd_sweep)
     sub.add_parser("paper", help="the paper's eight-case study: tables, figures, comparison (vbi paper --help)")
     return parser
 
