@@ -162,6 +162,15 @@ def _shape(xi: float, eta: float) -> tuple[np.ndarray, np.ndarray]:
     return n, dn
 
 
+def _gauss_points(xy: np.ndarray):
+    """2x2 Gauss points of a quadrilateral: (xi, eta, N, J, detJ, dN/dx,y) per point."""
+    for xi in _GAUSS2:
+        for eta in _GAUSS2:
+            n, dn = _shape(xi, eta)
+            J = dn @ xy
+            yield xi, eta, n, J, np.linalg.det(J), np.linalg.solve(J, dn)
+
+
 def shell_frame(xyz: np.ndarray) -> np.ndarray:
     """Rows: local e1, e2, normal of a flat quadrilateral with corner coordinates (4, 3)."""
     d1 = xyz[2] - xyz[0]
@@ -184,28 +193,23 @@ def _membrane_stiffness(xy: np.ndarray, D: np.ndarray, thickness: float) -> np.n
     kcc = np.zeros((8, 8))
     kci = np.zeros((8, 4))
     kii = np.zeros((4, 4))
-    for xi in _GAUSS2:
-        for eta in _GAUSS2:
-            _, dn = _shape(xi, eta)
-            J = dn @ xy
-            detJ = np.linalg.det(J)
-            dxy = np.linalg.solve(J, dn)  # (2, 4): d/dx, d/dy
-            B = np.zeros((3, 8))
-            B[0, 0::2] = dxy[0]
-            B[1, 1::2] = dxy[1]
-            B[2, 0::2] = dxy[1]
-            B[2, 1::2] = dxy[0]
-            # incompatible modes 1 - xi^2, 1 - eta^2 with the centre Jacobian (Taylor)
-            dp = J0inv @ np.array([[-2 * xi, 0.0], [0.0, -2 * eta]]) * (det0 / detJ)
-            Bi = np.zeros((3, 4))
-            Bi[0, 0:2] = dp[0]
-            Bi[1, 2:4] = dp[1]
-            Bi[2, 0:2] = dp[1]
-            Bi[2, 2:4] = dp[0]
-            w = detJ * thickness
-            kcc += B.T @ D @ B * w
-            kci += B.T @ D @ Bi * w
-            kii += Bi.T @ D @ Bi * w
+    for xi, eta, _, _, detJ, dxy in _gauss_points(xy):
+        B = np.zeros((3, 8))
+        B[0, 0::2] = dxy[0]
+        B[1, 1::2] = dxy[1]
+        B[2, 0::2] = dxy[1]
+        B[2, 1::2] = dxy[0]
+        # incompatible modes 1 - xi^2, 1 - eta^2 with the centre Jacobian (Taylor)
+        dp = J0inv @ np.array([[-2 * xi, 0.0], [0.0, -2 * eta]]) * (det0 / detJ)
+        Bi = np.zeros((3, 4))
+        Bi[0, 0:2] = dp[0]
+        Bi[1, 2:4] = dp[1]
+        Bi[2, 0:2] = dp[1]
+        Bi[2, 2:4] = dp[0]
+        w = detJ * thickness
+        kcc += B.T @ D @ B * w
+        kci += B.T @ D @ Bi * w
+        kii += Bi.T @ D @ Bi * w
     return kcc - kci @ np.linalg.solve(kii, kci.T)
 
 
@@ -233,42 +237,32 @@ def _plate_stiffness(xy: np.ndarray, Db: np.ndarray, shear_modulus_t: float) -> 
     _, g_eta_d = shear_b(1.0, 0.0)
     _, g_eta_b = shear_b(-1.0, 0.0)
     k = np.zeros((12, 12))
-    for xi in _GAUSS2:
-        for eta in _GAUSS2:
-            _, dn = _shape(xi, eta)
-            J = dn @ xy
-            detJ = np.linalg.det(J)
-            dxy = np.linalg.solve(J, dn)
-            Bb = np.zeros((3, 12))
-            Bb[0, 2::3] = dxy[0]
-            Bb[1, 1::3] = -dxy[1]
-            Bb[2, 2::3] = dxy[1]
-            Bb[2, 1::3] = -dxy[0]
-            cov = np.vstack(
-                [
-                    0.5 * (1 + eta) * g_xi_a + 0.5 * (1 - eta) * g_xi_c,
-                    0.5 * (1 + xi) * g_eta_d + 0.5 * (1 - xi) * g_eta_b,
-                ]
-            )
-            Bs = np.linalg.solve(J, cov)
-            k += (Bb.T @ Db @ Bb + shear_modulus_t * Bs.T @ Bs) * detJ
+    for xi, eta, _, J, detJ, dxy in _gauss_points(xy):
+        Bb = np.zeros((3, 12))
+        Bb[0, 2::3] = dxy[0]
+        Bb[1, 1::3] = -dxy[1]
+        Bb[2, 2::3] = dxy[1]
+        Bb[2, 1::3] = -dxy[0]
+        cov = np.vstack(
+            [
+                0.5 * (1 + eta) * g_xi_a + 0.5 * (1 - eta) * g_xi_c,
+                0.5 * (1 + xi) * g_eta_d + 0.5 * (1 - xi) * g_eta_b,
+            ]
+        )
+        Bs = np.linalg.solve(J, cov)
+        k += (Bb.T @ Db @ Bb + shear_modulus_t * Bs.T @ Bs) * detJ
     return k
 
 
 def _drilling_stiffness(xy: np.ndarray, penalty: float) -> np.ndarray:
     """12x12 drilling penalty for DOFs (u, v, rz) per node: penalty * int (rz - omega)^2."""
     k = np.zeros((12, 12))
-    for xi in _GAUSS2:
-        for eta in _GAUSS2:
-            n, dn = _shape(xi, eta)
-            J = dn @ xy
-            detJ = np.linalg.det(J)
-            dxy = np.linalg.solve(J, dn)
-            b = np.zeros(12)
-            b[0::3] = 0.5 * dxy[1]  # -omega = -(dv/dx - du/dy)/2
-            b[1::3] = -0.5 * dxy[0]
-            b[2::3] = n
-            k += penalty * np.outer(b, b) * detJ
+    for _, _, n, _, detJ, dxy in _gauss_points(xy):
+        b = np.zeros(12)
+        b[0::3] = 0.5 * dxy[1]  # -omega = -(dv/dx - du/dy)/2
+        b[1::3] = -0.5 * dxy[0]
+        b[2::3] = n
+        k += penalty * np.outer(b, b) * detJ
     return k
 
 
