@@ -351,7 +351,7 @@ def sweep(
     "dask" (an existing ``distributed.Client`` via ``client``, or one connected to
     ``scheduler``).
     """
-    store = Path(store)
+    store = Path(store) if store is not None else Path("vbi-output") / "sweeps" / spec.name
     cases = _prepare_store(spec, store)
     done = load_records(store)
     todo = [(cid, p) for cid, p in cases if cid not in done]
