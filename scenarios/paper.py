@@ -241,14 +241,20 @@ SHORT = StudySettings(step_size=2e-3, cutoff_hz=30.0, max_modes=80, duration=2.5
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="vbi paper", description="the paper's eight-case study end to end")
-    parser.add_argument("--out", type=Path, default=Path("vbi-output") / "paper",
-                        help="output folder (default: vbi-output/paper)")
+    parser.add_argument(
+        "--out", type=Path, default=Path("vbi-output") / "paper", help="output folder (default: vbi-output/paper)"
+    )
     parser.add_argument("--samples", type=int, default=1, help="roughness samples per case (seeds seed .. seed+N-1)")
     parser.add_argument("--seed", type=int, default=0, help="first roughness seed (default 0)")
-    parser.add_argument("--step", type=float, default=StudySettings.step_size,
-                        help="time step [s] (default 0.001, converged: docs/convergence)")
-    parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
-                        help="parallel processes (default: up to 2 cores)")
+    parser.add_argument(
+        "--step",
+        type=float,
+        default=StudySettings.step_size,
+        help="time step [s] (default 0.001, converged: docs/convergence)",
+    )
+    parser.add_argument(
+        "--workers", type=int, default=min(2, os.cpu_count() or 1), help="parallel processes (default: up to 2 cores)"
+    )
     parser.add_argument("--no-results", action="store_true", help="do not save every Result (.npz)")
     args = parser.parse_args(argv)
     try:

@@ -242,27 +242,29 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
     fig.suptitle("Fig. 10: 1/3-octave vibration levels (JIS C 1510 vertical)")
     save(fig, "fig10_band_levels.png")
 
-    fig, axes = plt.subplots(1, 2, figsize=(13, 4), sharey=True)
-    for ax, bearing in zip(axes, BEARINGS, strict=True):
-        cases = [c for c in CASES if c.startswith(bearing)]
-        plots.plot_ovl_along(summary[cases[0]]["x_along"], {c: summary[c]["ovl_along"] for c in cases}, ax=ax)
-        ax.set_title(bearing)
-    fig.suptitle("Fig. 11: overall vibration level along the centreline")
-    save(fig, "fig11_ovl_along_span.png")
+    def per_bearing(draw, title, name, figsize=(13, 4)):
+        """One panel per bearing type; ``draw(cases, ax)`` fills it."""
+        fig, axes = plt.subplots(1, 2, figsize=figsize, sharey=True)
+        for ax, bearing in zip(axes, BEARINGS, strict=True):
+            draw([c for c in CASES if c.startswith(bearing)], ax)
+            ax.set_title(bearing)
+        fig.suptitle(title)
+        save(fig, name)
 
-    fig, axes = plt.subplots(1, 2, figsize=(13, 4), sharey=True)
-    for ax, bearing in zip(axes, BEARINGS, strict=True):
-        cases = [c for c in CASES if c.startswith(bearing)]
-        plots.plot_reaction(series[cases[0]]["time"], {c: series[c]["A1_G1.dynamic"] for c in cases}, ax=ax)
-        ax.set_title(bearing)
-    fig.suptitle("Fig. 12: dynamic component of the reaction at A1, girder G1")
-    save(fig, "fig12_reaction_A1_G1.png")
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
-    for ax, bearing in zip(axes, BEARINGS, strict=True):
-        cases = [c for c in CASES if c.startswith(bearing)]
-        plots.plot_rms_bars({c: summary[c]["rms_dyn_A1_G1"] for c in cases}, ax=ax)
-        ax.set_title(bearing)
-    fig.suptitle("Fig. 13: RMS of the dynamic reaction at A1, girder G1")
-    save(fig, "fig13_rms_reactions.png")
+    per_bearing(
+        lambda cs, ax: plots.plot_ovl_along(summary[cs[0]]["x_along"], {c: summary[c]["ovl_along"] for c in cs}, ax=ax),
+        "Fig. 11: overall vibration level along the centreline",
+        "fig11_ovl_along_span.png",
+    )
+    per_bearing(
+        lambda cs, ax: plots.plot_reaction(series[cs[0]]["time"], {c: series[c]["A1_G1.dynamic"] for c in cs}, ax=ax),
+        "Fig. 12: dynamic component of the reaction at A1, girder G1",
+        "fig12_reaction_A1_G1.png",
+    )
+    per_bearing(
+        lambda cs, ax: plots.plot_rms_bars({c: summary[c]["rms_dyn_A1_G1"] for c in cs}, ax=ax),
+        "Fig. 13: RMS of the dynamic reaction at A1, girder G1",
+        "fig13_rms_reactions.png",
+        figsize=(11, 3.8),
+    )
     return paths
