@@ -200,3 +200,11 @@ def test_plots_return_axes():
     assert plots.plot_ovl_along([0, 1, 2], {"A": [80, 82, 81]}).get_xlabel() == "x [m]"
     assert plots.plot_reaction(t, {"A": x * 1e3}) is not None
     assert len(plots.plot_rms_bars({"A": 1e3, "B": 2e3}).patches) == 2
+
+
+@pytest.mark.parametrize("name, value", [("iso-wb", 0.8126), ("iso-wd", 0.1261)])
+def test_iso_weightings_at_the_reference_frequency(name, value):
+    """ISO 8041 values at the reference frequency 100 rad/s (15.915 Hz), as listed by the
+    ZETLAB frequency-weighting documentation: 4 significant digits, so 0.1 % (measured
+    5e-5 for Wb, 1.6e-4 for Wd)."""
+    assert pp.weighting(name, 100 / (2 * np.pi)) == pytest.approx(value, rel=1e-3)
