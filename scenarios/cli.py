@@ -149,7 +149,7 @@ def _cmd_integrators(args: argparse.Namespace) -> int:
 
     sc = _load_scenario(args.scenario) if args.scenario else _paper_crossing()
     labels = list(INTEGRATORS) + ["reference"]
-    rows = integrator_report(sc, labels, args.steps, args.reference_step)
+    rows = integrator_report(sc, labels, args.steps, args.reference_step, metric_names=args.metrics)
     args.out.mkdir(parents=True, exist_ok=True)
     command = (
         "vbi integrators "
@@ -260,6 +260,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", type=Path, nargs="?", help="scenario file; default: the paper crossing (ELASTO-WO)")
     p.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4])
     p.add_argument("--reference-step", type=float, default=1.25e-4)
+    p.add_argument(
+        "--metrics", nargs="+", help="metric names (default: the paper metrics), e.g. peak:span1_mid.acceleration"
+    )
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "integrators")
     p.set_defaults(func=_cmd_integrators)
     p = sub.add_parser("convergence", help="the paper crossing's metrics over step sizes and mode counts")

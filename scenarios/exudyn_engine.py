@@ -32,7 +32,7 @@ def build_wheels(scenario: Scenario, layout: str = "exudyn") -> tuple[Wheels, li
     from vehicles.exudyn_build import tyre_coordinate_rows
 
     deck = DeckInterpolator(scenario.bridge)
-    names, k, c, W, x0, vel, ys, track, blocks = [], [], [], [], [], [], [], [], []
+    names, k, c, W, x0, vel, ys, track = [], [], [], [], [], [], [], []
     row_entries = []
     offset = 0
     coupling = []
@@ -70,7 +70,6 @@ def build_wheels(scenario: Scenario, layout: str = "exudyn") -> tuple[Wheels, li
             track.append("right" if t.y < 0 else "left")
             row_entries.append([(offset + i, v) for i, v in row])
         offset += width
-        blocks.append(tyre_bodies)
     B = np.zeros((len(names), offset))
     for w, entries in enumerate(row_entries):
         for i, v in entries:

@@ -45,8 +45,12 @@ def metrics(result: Result) -> dict[str, float]:
 
 
 def metric_errors(value: dict[str, float], reference: dict[str, float]) -> dict[str, float]:
-    """Errors against a reference: dB differences for levels, relative differences otherwise."""
-    return {k: (value[k] - reference[k]) if k in LEVEL_METRICS else (value[k] / reference[k] - 1) for k in METRICS}
+    """Errors against a reference: dB differences for levels (``ovl*``), relative otherwise."""
+    return {k: (value[k] - reference[k]) if _is_level(k) else (value[k] / reference[k] - 1) for k in reference}
+
+
+def _is_level(name: str) -> bool:
+    return name in LEVEL_METRICS or name.startswith("ovl")
 
 
 @dataclass(frozen=True)
@@ -59,41 +63,80 @@ class Row:
     values: dict[str, float]
 
 
-def _run_case(scenario: Scenario, label: str, engine: str) -> tuple[str, float, dict]:
+def _evaluate(result: Result, names) -> dict[str, float]:
+    if names is None:
+        return metrics(result)
+    from .sweep import compute_metrics
+
+    return compute_metrics(result, names)
+
+
+def _run_case(scenario: Scenario, label: str, engine: str, names=None) -> tuple[str, float, dict]:
     t0 = _time.perf_counter()
     try:
         result = run(scenario, engine=engine)
     except SolverError as err:
         return f"failed: {str(err).splitlines()[0][:120]}", _time.perf_counter() - t0, {}
-    values = metrics(result)
+    values = _evaluate(result, names)
     if not all(np.isfinite(v) for v in values.values()):
         return "unstable (non-finite result)", _time.perf_counter() - t0, {}
     return "ok", _time.perf_counter() - t0, values
 
 
-def integrator_report(scenario: Scenario, integrators, steps, reference_step: float, progress=print) -> list[Row]:
-    """Every integrator over a ladder of steps against the reference engine at ``reference_step``."""
-    for name in REQUIRED_OBSERVATIONS:
-        if name not in scenario.observe:
-            scenario = scenario.with_(observe=tuple(scenario.observe) + (name,))
+def integrator_report(
+    scenario: Scenario, integrators, steps, reference_step: float, progress=print, metric_names=None
+) -> list[Row]:
+    """Every integrator over a ladder of steps against the reference engine at ``reference_step``.
+
+    ``metric_names=None``: the paper metrics (``METRICS``; the scenario must be on the paper
+    bridge); otherwise names as in ``scenarios.sweep.compute_metrics`` (e.g.
+    ``"peak:span1_mid.acceleration"``), checked before anything runs.
+    """
+    if metric_names is None:
+        missing = [
+            n
+            for n in REQUIRED_OBSERVATIONS
+            if n not in scenario.bridge.bearing_names
+            and n not in scenario.bridge.node_names
+            and n not in scenario.bridge.node_sets
+        ]
+        if missing:
+            raise ValueError(
+                f"the paper metrics need {missing} on the bridge; name metrics of your own "
+                "(--metrics 'peak:<channel>' ...)"
+            )
+        for name in REQUIRED_OBSERVATIONS:
+            if name not in scenario.observe:
+                scenario = scenario.with_(observe=tuple(scenario.observe) + (name,))
+    else:
+        from .sweep import _check_metric
+
+        for m in metric_names:
+            _check_metric(scenario, m)
     progress(f"converged solution: reference engine at {reference_step:g} s ...")
-    ref = metrics(run(scenario.with_(step_size=reference_step), engine="reference"))
+    ref = _evaluate(run(scenario.with_(step_size=reference_step), engine="reference"), metric_names)
     rows = []
     for label in integrators:
         for h in steps:
             engine = "reference" if label == "reference" else "exudyn"
             sc = scenario.with_(step_size=h) if engine == "reference" else scenario.with_(step_size=h, integrator=label)
-            status, wall, values = _run_case(sc, label, engine)
+            status, wall, values = _run_case(sc, label, engine, metric_names)
             errors = metric_errors(values, ref) if values else {}
             rows.append(Row(label, h, status, wall, errors, values))
             progress(f"  {label:<24} h = {h:<8g} {status:<10} {wall:6.2f} s")
     return rows
 
 
+def _names(rows: list[Row]) -> list[str]:
+    """The metric names of a report (the paper metrics if no row has any)."""
+    return next((list(r.errors) for r in rows if r.errors), list(METRICS))
+
+
 def report_markdown(rows: list[Row], command: str) -> str:
+    names = _names(rows)
     head = (
         "| integrator | step [s] | status | wall [s] | "
-        + " | ".join(f"{m} [{'dB' if m in LEVEL_METRICS else 'rel.'}]" for m in METRICS)
+        + " | ".join(f"{m} [{'dB' if _is_level(m) else 'rel.'}]" for m in names)
         + " |"
     )
     lines = [
@@ -102,18 +145,19 @@ def report_markdown(rows: list[Row], command: str) -> str:
         "Errors against the reference engine at the finest step (levels as dB differences, the rest relative).",
         "",
         head,
-        "|" + "---|" * (4 + len(METRICS)),
+        "|" + "---|" * (4 + len(names)),
     ]
     for r in rows:
-        cells = [f"{r.errors[m]:+.2e}" if r.errors else "" for m in METRICS]
+        cells = [f"{r.errors[m]:+.2e}" if r.errors else "" for m in names]
         lines.append(f"| {r.label} | {r.step_size:g} | {r.status} | {r.wall_time_s:.2f} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
 def report_csv(rows: list[Row]) -> str:
-    lines = ["integrator,step_size,status,wall_time_s," + ",".join(f"err_{m}" for m in METRICS)]
+    names = _names(rows)
+    lines = ["integrator,step_size,status,wall_time_s," + ",".join(f"err_{m}" for m in names)]
     for r in rows:
-        errs = ",".join(f"{r.errors[m]:.6e}" if r.errors else "" for m in METRICS)
+        errs = ",".join(f"{r.errors[m]:.6e}" if r.errors else "" for m in names)
         lines.append(f'{r.label},{r.step_size:g},"{r.status}",{r.wall_time_s:.4f},{errs}')
     return "\n".join(lines) + "\n"
 
@@ -125,7 +169,8 @@ def plot_work_precision(rows: list[Row], axes=None):
     per cent with the sampling grid alone, so it does not converge monotonically."""
     import matplotlib.pyplot as plt
 
-    shown = ("ovl_Node11", "rms_dyn_reaction_A1_G1", "peak_wheel_load")
+    names = _names(rows)
+    shown = [m for m in ("ovl_Node11", "rms_dyn_reaction_A1_G1", "peak_wheel_load") if m in names] or names[:3]
     if axes is None:
         _, axes = plt.subplots(1, len(shown), figsize=(13, 4))
     for ax, metric in zip(axes, shown, strict=True):
@@ -135,7 +180,7 @@ def plot_work_precision(rows: list[Row], axes=None):
                 x, y = zip(*pts, strict=True)
                 ax.loglog(x, np.maximum(y, 1e-12), "-o", label=label)
         ax.set_xlabel("wall time per crossing [s]")
-        ax.set_ylabel(f"|error| of {metric}" + (" [dB]" if metric in LEVEL_METRICS else " [-]"))
+        ax.set_ylabel(f"|error| of {metric}" + (" [dB]" if _is_level(metric) else " [-]"))
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=8)
     return axes

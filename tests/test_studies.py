@@ -48,3 +48,21 @@ def test_metric_errors_and_converged_choice():
     ]
     assert converged_choice(ladder) == 2  # from 2 on, every entry within 1 % of the finest
     assert np.isfinite(list(base.values())).all()
+
+
+def test_integrator_report_with_named_metrics_on_any_bridge():
+    from bridge_ffrf import beam_bridge
+    from vehicles import SprungMass
+
+    sc = Scenario(bridge=reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False),
+                  road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0), duration=1.0,
+                  passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")], observe=["span1_mid"])
+    names = ["peak:span1_mid.acceleration", "max:car.wheel.load"]
+    rows = integrator_report(sc, ["newmark", "reference"], [2e-3, 1e-3], 2.5e-4, progress=lambda *_: None,
+                             metric_names=names)
+    assert all(r.status == "ok" and list(r.errors) == names for r in rows)
+    coarse, fine = (next(r for r in rows if r.label == "newmark" and r.step_size == h) for h in (2e-3, 1e-3))
+    assert abs(fine.errors["max:car.wheel.load"]) < abs(coarse.errors["max:car.wheel.load"])  # converging
+    assert "peak:span1_mid.acceleration [rel.]" in report_markdown(rows, "vbi integrators case.py")
+    with pytest.raises(ValueError, match="paper metrics need"):
+        integrator_report(sc, ["newmark"], [1e-3], 5e-4, progress=lambda *_: None)
