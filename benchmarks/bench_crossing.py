@@ -34,10 +34,10 @@ def main() -> None:
         passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
     )
     rows = []
-    for form in ("kinematic", "ffrf"):
+    for form in ("kinematic", "modal", "ffrf"):
         sc = scenario.with_(bridge_form=form)
         totals, solves = [], []
-        for _ in range(args.repeat if form == "kinematic" else max(1, args.repeat // 2)):
+        for _ in range(args.repeat if form != "ffrf" else max(1, args.repeat // 2)):
             t0 = time.perf_counter()
             r = run(sc)
             totals.append(time.perf_counter() - t0)
@@ -46,7 +46,10 @@ def main() -> None:
     print(f"{'form':<11}{'steps':>7}{'run [s]':>10}{'solve [s]':>11}{'run/budget':>12}{'ms/step':>9}")
     for form, steps, total, solve in rows:
         print(f"{form:<11}{steps:>7}{total:>10.3f}{solve:>11.3f}{total / BUDGET_S:>12.2f}{1e3 * solve / steps:>9.3f}")
-    print(f"full FFRF / kinematic solve time: {rows[1][3] / rows[0][3]:.1f}x")
+    print(
+        f"solve time relative to kinematic: modal {rows[1][3] / rows[0][3]:.2f}x, "
+        f"full FFRF {rows[2][3] / rows[0][3]:.1f}x"
+    )
 
 
 if __name__ == "__main__":

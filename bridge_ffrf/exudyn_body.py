@@ -9,6 +9,10 @@ Two forms (EXUDYN_NOTES.md, measured with Exudyn 1.13.6):
 - ``"ffrf"``: the full floating-frame formulation, inertia terms computed from the lumped
   translational masses, reduced M, K, D set explicitly (Guyan's rotary inertia is not in
   the translational rows). With the frame fixed, both forms integrate the same equations.
+- ``"modal"``: the modal ``ObjectGenericODE2`` alone, without the FFRF object; the same
+  equations again, for speed-critical studies: even with ``computeFFRFterms=False`` the FFRF
+  object costs about 0.33 s per 5000 steps at 120 modes (measured: bridge alone 0.46 s with it,
+  0.14 s without, independent of the mesh size).
 
 The frame's rigid-body node (Rxyz) is held by six coordinate constraints to ground.
 """
@@ -21,7 +25,7 @@ import numpy as np
 
 from .modal import ModalBridge
 
-FORMS = ("kinematic", "ffrf")
+FORMS = ("kinematic", "ffrf", "modal")
 
 
 @dataclass(frozen=True)
@@ -29,8 +33,8 @@ class BridgeHandle:
     """Exudyn item numbers of the bridge (kept inside this handle, STYLE.md)."""
 
     modal_node: int
-    frame_node: int
-    ffrf_object: int
+    frame_node: int | None
+    ffrf_object: int | None
     modal_object: int | None
     n_modes: int
     form: str
@@ -93,7 +97,6 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
         raise ValueError(f"unknown bridge form {form!r}; valid: {FORMS}")
     n = modal.n_modes
     nn = len(modal.node_names)
-    frame = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
     modal_node = mbs.AddNode(
         NodeGenericODE2(
             numberOfODE2Coordinates=n,
@@ -102,6 +105,17 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
             initialCoordinates_t=[0.0] * n,
         )
     )
+    if form == "modal":
+        obj = mbs.AddObject(
+            ObjectGenericODE2(
+                nodeNumbers=[modal_node],
+                massMatrix=np.eye(n),
+                stiffnessMatrix=np.diag(modal.omega**2),
+                dampingMatrix=np.diag(modal.modal_damping),
+            )
+        )
+        return BridgeHandle(modal_node, None, None, obj, n, form)
+    frame = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
     basis = modal.mode_shapes[:, :3, :].reshape(3 * nn, n)
     K = np.diag(modal.omega**2)
     D = np.diag(modal.modal_damping)

@@ -117,8 +117,8 @@ class Scenario:
         get_integrator(self.integrator)
         if not 0 < self.newton_tolerance < 1:
             raise ValueError(f"Scenario.newton_tolerance must lie in (0, 1), got {self.newton_tolerance!r}")
-        if self.bridge_form not in ("kinematic", "ffrf"):
-            raise ValueError(f"Scenario.bridge_form must be 'kinematic' or 'ffrf', got {self.bridge_form!r}")
+        if self.bridge_form not in ("kinematic", "ffrf", "modal"):
+            raise ValueError(f"Scenario.bridge_form must be 'kinematic', 'ffrf' or 'modal', got {self.bridge_form!r}")
         for o in self.observe:
             if isinstance(o, str):
                 if o not in self.bridge.bearing_names:

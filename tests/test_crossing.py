@@ -19,7 +19,7 @@ def paper_modal(tmp_path_factory):
     return reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=40, cache_dir=tmp_path_factory.mktemp("cache"))
 
 
-@pytest.mark.parametrize("form", ["kinematic", "ffrf"])
+@pytest.mark.parametrize("form", ["kinematic", "ffrf", "modal"])
 def test_assembled_bridge_has_the_modal_frequencies(paper_modal, form):
     import exudyn as exu
 
@@ -151,10 +151,12 @@ def test_kinematic_and_full_ffrf_forms_agree(paper_modal):
         passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
     )
     a = run(sc)
-    b = run(sc.with_(bridge_form="ffrf"))
-    # the frame is fixed, so the FFRF inertia terms vanish: identical equations, round-off
-    for ch in ("Node11.acceleration", "truck.axle2_left.load", "A1_G1.reaction"):
-        np.testing.assert_allclose(b[ch], a[ch], atol=1e-9 * np.abs(a[ch]).max())
+    # the frame is fixed, so the FFRF inertia terms vanish: identical equations, round-off;
+    # the modal form drops the FFRF object altogether
+    for form in ("ffrf", "modal"):
+        b = run(sc.with_(bridge_form=form))
+        for ch in ("Node11.acceleration", "truck.axle2_left.load", "A1_G1.reaction"):
+            np.testing.assert_allclose(b[ch], a[ch], atol=1e-9 * np.abs(a[ch]).max(), err_msg=form)
 
 
 def test_no_stray_files_and_independent_of_the_working_directory(tmp_path, paper_modal):

@@ -54,12 +54,17 @@ def test_integrator_report_with_named_metrics_on_any_bridge():
     from bridge_ffrf import beam_bridge
     from vehicles import SprungMass
 
-    sc = Scenario(bridge=reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False),
-                  road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0), duration=1.0,
-                  passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")], observe=["span1_mid"])
+    sc = Scenario(
+        bridge=reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False),
+        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
+        duration=1.0,
+        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
+        observe=["span1_mid"],
+    )
     names = ["peak:span1_mid.acceleration", "max:car.wheel.load"]
-    rows = integrator_report(sc, ["newmark", "reference"], [2e-3, 1e-3], 2.5e-4, progress=lambda *_: None,
-                             metric_names=names)
+    rows = integrator_report(
+        sc, ["newmark", "reference"], [2e-3, 1e-3], 2.5e-4, progress=lambda *_: None, metric_names=names
+    )
     assert all(r.status == "ok" and list(r.errors) == names for r in rows)
     coarse, fine = (next(r for r in rows if r.label == "newmark" and r.step_size == h) for h in (2e-3, 1e-3))
     assert abs(fine.errors["max:car.wheel.load"]) < abs(coarse.errors["max:car.wheel.load"])  # converging
