@@ -5,14 +5,13 @@ Two forms (EXUDYN_NOTES.md, measured with Exudyn 1.13.6):
 - ``"kinematic"`` (default): the FFRF object with ``computeFFRFterms=False`` and zero mass
   carries the mode basis (mesh, sensors, visualisation); the modal dynamics, M = I,
   K = diag(omega^2), D = diag(2 zeta omega), sit in an ``ObjectGenericODE2`` on the same
-  modal node. About 10x cheaper per step than the full form.
+  modal node. 13.7x cheaper per step than the full form (benchmarks/bench_crossing.py).
 - ``"ffrf"``: the full floating-frame formulation, inertia terms computed from the lumped
   translational masses, reduced M, K, D set explicitly (Guyan's rotary inertia is not in
   the translational rows). With the frame fixed, both forms integrate the same equations.
 - ``"modal"``: the modal ``ObjectGenericODE2`` alone, without the FFRF object; the same
-  equations again, for speed-critical studies: even with ``computeFFRFterms=False`` the FFRF
-  object costs about 0.33 s per 5000 steps at 120 modes (measured: bridge alone 0.46 s with it,
-  0.14 s without, independent of the mesh size).
+  equations again, for speed-critical studies: a paper crossing takes 0.68x the time of the
+  kinematic form (benchmarks/bench_crossing.py).
 
 The frame's rigid-body node (Rxyz) is held by six coordinate constraints to ground.
 """
@@ -80,6 +79,22 @@ def ffrf_inertia_terms(modal: ModalBridge) -> dict[str, np.ndarray]:
     }
 
 
+def _sparse_diagonal(values: np.ndarray):
+    """An Exudyn sparse MatrixContainer holding diag(values).
+
+    Diagonal modal matrices must be sparse: whenever any object's mass matrix depends on the
+    configuration (rigid bodies, the FFRF object), Exudyn assembles the system mass matrix
+    every step, and a dense n x n diagonal costs n^2 entries each time (measured at 120 modes,
+    5000 steps: 0.74 s dense, 0.10 s sparse; at 200 modes 2.0 s and 0.11 s).
+    """
+    import exudyn as exu
+    import scipy.sparse as sp
+
+    mc = exu.MatrixContainer()
+    mc.SetWithSparseMatrix(sp.csr_matrix(sp.diags(np.asarray(values, float))), useDenseMatrix=False)
+    return mc
+
+
 def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> BridgeHandle:
     """Add the bridge to an Exudyn ``MainSystem``; returns its handle."""
     import exudyn as exu
@@ -109,9 +124,9 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
         obj = mbs.AddObject(
             ObjectGenericODE2(
                 nodeNumbers=[modal_node],
-                massMatrix=np.eye(n),
-                stiffnessMatrix=np.diag(modal.omega**2),
-                dampingMatrix=np.diag(modal.modal_damping),
+                massMatrix=_sparse_diagonal(np.ones(n)),
+                stiffnessMatrix=_sparse_diagonal(modal.omega**2),
+                dampingMatrix=_sparse_diagonal(modal.modal_damping),
             )
         )
         return BridgeHandle(modal_node, None, None, obj, n, form)
@@ -153,7 +168,12 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
     modal_object = None
     if form == "kinematic":
         modal_object = mbs.AddObject(
-            ObjectGenericODE2(nodeNumbers=[modal_node], massMatrix=np.eye(n), stiffnessMatrix=K, dampingMatrix=D)
+            ObjectGenericODE2(
+                nodeNumbers=[modal_node],
+                massMatrix=_sparse_diagonal(np.ones(n)),
+                stiffnessMatrix=_sparse_diagonal(modal.omega**2),
+                dampingMatrix=_sparse_diagonal(modal.modal_damping),
+            )
         )
     ground = mbs.AddNode(NodePointGround())
     m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
