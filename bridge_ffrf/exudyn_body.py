@@ -120,8 +120,10 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
             initialCoordinates_t=[0.0] * n,
         )
     )
-    if form == "modal":
-        obj = mbs.AddObject(
+
+    def add_modal_equations() -> int:
+        """q'' + D q' + K q = 0 in one ObjectGenericODE2 on the modal node (sparse diagonals)."""
+        return mbs.AddObject(
             ObjectGenericODE2(
                 nodeNumbers=[modal_node],
                 massMatrix=_sparse_diagonal(np.ones(n)),
@@ -129,7 +131,9 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
                 dampingMatrix=_sparse_diagonal(modal.modal_damping),
             )
         )
-        return BridgeHandle(modal_node, None, None, obj, n, form)
+
+    if form == "modal":
+        return BridgeHandle(modal_node, None, None, add_modal_equations(), n, form)
     frame = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
     basis = modal.mode_shapes[:, :3, :].reshape(3 * nn, n)
     K = np.diag(modal.omega**2)
@@ -165,16 +169,7 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
             **terms,
         )
     )
-    modal_object = None
-    if form == "kinematic":
-        modal_object = mbs.AddObject(
-            ObjectGenericODE2(
-                nodeNumbers=[modal_node],
-                massMatrix=_sparse_diagonal(np.ones(n)),
-                stiffnessMatrix=_sparse_diagonal(modal.omega**2),
-                dampingMatrix=_sparse_diagonal(modal.modal_damping),
-            )
-        )
+    modal_object = add_modal_equations() if form == "kinematic" else None
     ground = mbs.AddNode(NodePointGround())
     m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
     for i in range(6):
