@@ -9,8 +9,7 @@ from __future__ import annotations
 import statistics
 import time
 
-from bridge_ffrf import reduce_bridge
-from bridge_ffrf.paper import paper_bridge
+from bridge_ffrf import paper_bridge, reduce_bridge
 
 BUDGET_S = 2.0
 

@@ -4,7 +4,7 @@
 Run: ``python benchmarks/bench_crossing.py [--repeat 5]``. Prints the median wall time of
 ``run(scenario)`` (tables + Exudyn solve + channels) and of the solve alone, their ratio to the
 1.0 s budget of the crossing issue, and the per-step cost of the full FFRF form relative to
-the kinematic form.
+the default ``ffrf-modal`` form.
 """
 
 from __future__ import annotations
@@ -13,9 +13,8 @@ import argparse
 import statistics
 import time
 
-from bridge_ffrf import reduce_bridge
-from bridge_ffrf.paper import paper_bridge
-from scenarios import Road, Scenario, VehiclePass, run
+from bridge_ffrf import paper_bridge, reduce_bridge
+from scenarios import ExudynOptions, Road, Scenario, VehiclePass, run
 from vehicles import paper_truck
 
 BUDGET_S = 1.0
@@ -34,12 +33,12 @@ def main() -> None:
         passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
     )
     rows = []
-    for form in ("kinematic", "modal", "ffrf"):
-        sc = scenario.with_(bridge_form=form)
+    for form in ("ffrf-modal", "modal", "ffrf-full"):
+        options = ExudynOptions(bridge_form=form)
         totals, solves = [], []
-        for _ in range(args.repeat if form != "ffrf" else max(1, args.repeat // 2)):
+        for _ in range(args.repeat if form != "ffrf-full" else max(1, args.repeat // 2)):
             t0 = time.perf_counter()
-            r = run(sc)
+            r = run(scenario, options=options)
             totals.append(time.perf_counter() - t0)
             solves.append(r.metadata["wall_time_s"])
         rows.append((form, r.metadata["n_steps"], statistics.median(totals), statistics.median(solves)))
@@ -47,7 +46,7 @@ def main() -> None:
     for form, steps, total, solve in rows:
         print(f"{form:<11}{steps:>7}{total:>10.3f}{solve:>11.3f}{total / BUDGET_S:>12.2f}{1e3 * solve / steps:>9.3f}")
     print(
-        f"solve time relative to kinematic: modal {rows[1][3] / rows[0][3]:.2f}x, "
+        f"solve time relative to ffrf-modal: modal {rows[1][3] / rows[0][3]:.2f}x, "
         f"full FFRF {rows[2][3] / rows[0][3]:.1f}x"
     )
 

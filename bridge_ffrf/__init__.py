@@ -2,11 +2,17 @@
 
 Workflow: ``paper_bridge(...)`` or ``beam_bridge(...)`` -> ``BridgeModel`` ->
 ``reduce_bridge(model, n_modes=...)`` -> ``ModalBridge``.
+
+Layers: ``model`` (the description), ``elements`` and ``sections``, ``assembly``,
+``reduction`` and ``modal``, ``deck`` (wheel-load interpolation), ``modes`` (labels),
+``mode_plots``; the paper's bridge in ``paper_model`` with its ``assumptions``; the one
+Exudyn module, ``exudyn_body``.
 """
 
 from .beam import beam_bridge
 from .modal import ModalBridge
 from .model import BeamSection, BridgeModel, Material, ShellSection, Support
+from .paper_model import paper_bridge
 from .reduction import reduce_bridge
 
 __all__ = [
@@ -17,5 +23,6 @@ __all__ = [
     "ShellSection",
     "Support",
     "beam_bridge",
+    "paper_bridge",
     "reduce_bridge",
 ]

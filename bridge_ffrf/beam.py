@@ -124,5 +124,5 @@ def beam_bridge(
 
 
 def simply_supported_frequency_hz(n: int, span: float, EI: float, mass_per_length: float) -> float:
-    """f_n = (n^2 pi / 2 L^2) sqrt(EI / m) [Hz] (REFERENCES.md, closed forms)."""
+    """f_n = (n^2 pi / 2 L^2) sqrt(EI / m) [Hz] (Blevins, Formulas for Natural Frequency and Mode Shape, Ch. 8)."""
     return n**2 * math.pi / (2 * span**2) * math.sqrt(EI / mass_per_length)

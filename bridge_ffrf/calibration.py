@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .assumptions import PAPER_ASSUMPTIONS
 from .modes import label_modes
-from .paper import paper_bridge
+from .paper_model import paper_bridge
 from .reduction import reduce_bridge
 
 PAPER_MODE3_HZ = 3.37

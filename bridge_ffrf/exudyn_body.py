@@ -1,17 +1,17 @@
 """The ``ModalBridge`` as an Exudyn ``ObjectFFRFreducedOrder`` with its floating frame fixed.
 
-Two forms (EXUDYN_NOTES.md, measured with Exudyn 1.13.6):
+Three forms, measured with Exudyn 1.13.6 (``benchmarks/bench_crossing.py``):
 
-- ``"kinematic"`` (default): the FFRF object with ``computeFFRFterms=False`` and zero mass
+- ``"ffrf-modal"`` (default): the FFRF object with ``computeFFRFterms=False`` and zero mass
   carries the mode basis (mesh, sensors, visualisation); the modal dynamics, M = I,
   K = diag(omega^2), D = diag(2 zeta omega), sit in an ``ObjectGenericODE2`` on the same
-  modal node. 13.7x cheaper per step than the full form (benchmarks/bench_crossing.py).
-- ``"ffrf"``: the full floating-frame formulation, inertia terms computed from the lumped
-  translational masses, reduced M, K, D set explicitly (Guyan's rotary inertia is not in
-  the translational rows). With the frame fixed, both forms integrate the same equations.
+  modal node. 13.7x cheaper per step than the full form.
+- ``"ffrf-full"``: the full floating-frame formulation, inertia terms computed from the
+  lumped translational masses, reduced M, K, D set explicitly (Guyan's rotary inertia is not
+  in the translational rows). With the frame fixed, both forms integrate the same equations.
 - ``"modal"``: the modal ``ObjectGenericODE2`` alone, without the FFRF object; the same
   equations again, for speed-critical studies: a paper crossing takes 0.68x the time of the
-  kinematic form (benchmarks/bench_crossing.py).
+  ``"ffrf-modal"`` form.
 
 The frame's rigid-body node (Rxyz) is held by six coordinate constraints to ground.
 """
@@ -24,12 +24,12 @@ import numpy as np
 
 from .modal import ModalBridge
 
-FORMS = ("kinematic", "ffrf", "modal")
+FORMS = ("ffrf-modal", "ffrf-full", "modal")
 
 
 @dataclass(frozen=True)
 class BridgeHandle:
-    """Exudyn item numbers of the bridge (kept inside this handle, STYLE.md)."""
+    """Exudyn item numbers of the bridge, kept inside this handle (parts are connected by name)."""
 
     modal_node: int
     frame_node: int | None
@@ -95,7 +95,7 @@ def _sparse_diagonal(values: np.ndarray):
     return mc
 
 
-def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> BridgeHandle:
+def add_modal_bridge(mbs, modal: ModalBridge, form: str = "ffrf-modal") -> BridgeHandle:
     """Add the bridge to an Exudyn ``MainSystem``; returns its handle."""
     import exudyn as exu
     from exudyn.itemInterface import (
@@ -138,7 +138,7 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
     basis = modal.mode_shapes[:, :3, :].reshape(3 * nn, n)
     K = np.diag(modal.omega**2)
     D = np.diag(modal.modal_damping)
-    if form == "kinematic":
+    if form == "ffrf-modal":
         z = np.zeros
         terms = {
             "mass": 0.0,
@@ -164,12 +164,12 @@ def add_modal_bridge(mbs, modal: ModalBridge, form: str = "kinematic") -> Bridge
             nodeNumbers=[frame, modal_node],
             modeBasis=basis,
             referencePositions=modal.node_xyz.reshape(-1),
-            computeFFRFterms=(form == "ffrf"),
+            computeFFRFterms=(form == "ffrf-full"),
             **reduced,
             **terms,
         )
     )
-    modal_object = add_modal_equations() if form == "kinematic" else None
+    modal_object = add_modal_equations() if form == "ffrf-modal" else None
     ground = mbs.AddNode(NodePointGround())
     m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
     for i in range(6):

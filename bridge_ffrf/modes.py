@@ -1,4 +1,5 @@
-"""Mode labels (bending, torsion, deck, lateral, longitudinal) and mode-shape plots.
+"""Mode labels (bending, torsion, deck, lateral, longitudinal) and the frequency table
+(plots in ``bridge_ffrf.mode_plots``).
 
 A label is derived from where a mode's kinetic energy goes (no Exudyn, no FE model
 needed; only the ``ModalBridge``):
@@ -65,40 +66,6 @@ def label_modes(modal: ModalBridge) -> list[str]:
     return labels
 
 
-def plot_mode(modal: ModalBridge, mode: int, ax=None, scale: float | None = None):
-    """Plot the vertical shape of mode ``mode`` (1-based) over the deck plan.
-
-    A filled contour of the vertical displacement over (x, y) for a plate deck, a line
-    for a beam bridge. Returns the axes; nothing is shown.
-    """
-    import matplotlib.pyplot as plt
-    import matplotlib.tri as mtri
-
-    if not 1 <= mode <= modal.n_modes:
-        raise ValueError(f"mode must lie in 1..{modal.n_modes}, got {mode!r}")
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 2.4))
-    w = modal.mode_shapes[:, 2, mode - 1]
-    w = w / np.abs(w).max()
-    label = label_modes(modal)[mode - 1]
-    title = f"mode {mode}: {modal.frequencies_hz[mode - 1]:.2f} Hz ({label})"
-    if len(modal.deck_shells):
-        xy = modal.node_xyz[:, :2]
-        tris = np.vstack([modal.deck_shells[:, [0, 1, 2]], modal.deck_shells[:, [0, 2, 3]]])
-        tri = mtri.Triangulation(xy[:, 0], xy[:, 1], tris)
-        cs = ax.tricontourf(tri, w, levels=np.linspace(-1, 1, 21), cmap="RdBu_r")
-        ax.set_ylabel("y [m]")
-        ax.set_aspect("equal")
-        ax.figure.colorbar(cs, ax=ax, label="w / max|w|", shrink=0.8)
-    else:
-        idx = modal.deck_line
-        ax.plot(modal.node_xyz[idx, 0], w[idx], "-o", ms=2)
-        ax.set_ylabel("w / max|w|")
-    ax.set_xlabel("x [m]")
-    ax.set_title(title)
-    return ax
-
-
 #: What the paper quotes (Sec. 3.1, 4.1, Fig. 5), by 1-based mode number.
 PAPER_QUOTES = {
     3: "3.37 Hz (bending + torsion)",
@@ -135,41 +102,3 @@ def figure5_modes(modal: ModalBridge) -> list[int]:
     torsion = [k + 1 for k, lab in enumerate(labels) if lab == "torsion"]
     chosen = bending[:1] + torsion[:1] + bending[1:2] + ([19] if modal.n_modes >= 19 else [])
     return sorted(set(chosen))
-
-
-def write_modes_report(modals: dict[str, ModalBridge], out_dir, modes=None) -> list:
-    """Write ``frequencies.csv``, ``frequencies.md`` and one PNG of mode shapes per
-    variant into ``out_dir``: ``modes`` (1-based), default ``figure5_modes``, the
-    paper's Fig. 5. Returns the written paths."""
-    import csv
-    from pathlib import Path
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    with open(out / "frequencies.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["variant", "mode", "frequency_hz", "damping_ratio", "label"])
-        for name, m in modals.items():
-            for k, (f, z, lab) in enumerate(zip(m.frequencies_hz, m.damping_ratios, label_modes(m), strict=False)):
-                w.writerow([name, k + 1, f"{f:.6f}", f"{z:.6f}", lab])
-    written.append(out / "frequencies.csv")
-    (out / "frequencies.md").write_text(frequency_table(modals))
-    written.append(out / "frequencies.md")
-    for name, m in modals.items():
-        shown = [k for k in (modes or figure5_modes(m)) if k <= m.n_modes]
-        fig, axes = plt.subplots(len(shown), 1, figsize=(9, 2.3 * len(shown)), squeeze=False)
-        for ax, k in zip(axes[:, 0], shown, strict=False):
-            plot_mode(m, k, ax=ax)
-        fig.suptitle(f"{name}: mode shapes (vertical component)")
-        fig.tight_layout()
-        path = out / f"modes_{name}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
-    return written

@@ -3,8 +3,7 @@
 Run: ``vbi run examples/paper_crossing.py`` (writes vbi-output/paper_crossing.npz).
 """
 
-from bridge_ffrf import reduce_bridge
-from bridge_ffrf.paper import paper_bridge
+from bridge_ffrf import paper_bridge, reduce_bridge
 from scenarios import Road, Scenario, VehiclePass
 from vehicles import paper_truck
 
@@ -12,7 +11,6 @@ scenario = Scenario(
     bridge=reduce_bridge(paper_bridge(bearings="elastomeric", section="WO"), n_modes=120),
     road=Road.paper(seed=0, bumps=True),
     passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
-    integrator="newmark",
     step_size=1e-3,
     observe=["Node11", "Node74", "V1", "V2", "A1_G1", "A1_G2"],
 )

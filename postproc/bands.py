@@ -39,7 +39,10 @@ NOMINAL = (
     400.0,
     500.0,
 )
-DEFAULT_BANDS = (1.0, 100.0)  # the paper's 21 bands (REFERENCES.md: 1-100 Hz is the likely reading)
+DEFAULT_BANDS = (
+    1.0,
+    100.0,
+)  # the paper's 21 bands (1-100 Hz is the likely reading of its 21 bands; docs/references.md)
 
 
 def third_octave_bands(bands: tuple[float, float] = DEFAULT_BANDS) -> dict[str, np.ndarray]:

@@ -2,14 +2,14 @@
 
 Every weighting is an analog transfer function H(s) = Hh Hl Ht Hs K (ISO 8041:2005, Table 3;
 parameters as reproduced in the Larson Davis HVM200 reference manual, Table 3.1, and in
-REFERENCES.md):
+docs/references.md):
 
 - Hh, Hl: 2nd-order Butterworth high-/low-pass band limiting at f1, f2 (Q = 1/sqrt 2);
 - Ht = (1 + s/w3) / (1 + s/(Q4 w4) + s^2/w4^2): acceleration-velocity transition;
 - Hs = (1 + s/(Q5 w5) + s^2/w5^2) / (1 + s/(Q6 w6) + s^2/w6^2) (w5/w6)^2: upward step.
 
 The JIS C 1510 vertical curve (the old ISO 2631 z-axis curve: flat 4-8 Hz, -3 dB/octave below,
--6 dB/octave above) is realised, as REFERENCES.md records, by the BS 6841 Wg transition stage
+-6 dB/octave above) is realised, as docs/references.md records, by the BS 6841 Wg transition stage
 (f3 = 1.5 Hz, f4 = 5.3 Hz, Q4 = 0.68) with gain 0.424 and no band limiting; it reproduces the
 1/3-octave table of JIS C 1510 (as recollected there) to 0.05 dB. The JIS horizontal curve (old
 ISO 2631 x/y: flat 1-2 Hz, -6 dB/octave above) is realised by the same transition form as
@@ -86,7 +86,7 @@ WEIGHTINGS: dict[str, Weighting] = {
         f4=5.3,
         Q4=0.68,
         K=0.424,
-        source="JIS C 1510 vertical (old ISO 2631 z curve) via the BS 6841 Wg transition stage; REFERENCES.md",
+        source="JIS C 1510 vertical (old ISO 2631 z curve) via the BS 6841 Wg transition stage; docs/references.md",
     ),
     "jis-horizontal": Weighting(
         "jis-horizontal",

@@ -1,29 +1,35 @@
-"""Roads, scenario composition, running, studies and the ``vbi`` command line.
+"""Crossings: roads, scenario composition, engines, studies, sweeps, the paper's study and the
+``vbi`` command line.
 
-``scenarios.sweep`` is the sweep *function*; import the module's other names with
-``from scenarios.sweep import SweepSpec, load_records, ...``.
+Layers, each importing only those before it:
+
+- ``road``: roughness PSDs, synthesis, bumps, ``Road``;
+- ``crossing``: the engine-neutral core (``Scenario``, wheels, contact kernel, ``prepare``,
+  channels, ``Result``);
+- ``engines``: ``run(scenario, engine=..., options=...)`` behind a written contract;
+- ``studies``: the metric registry, integrator report, convergence study;
+- ``sweep``: ``from scenarios.sweep import SweepSpec, sweep, aggregate``;
+- ``paper``: the paper's eight cases, claims, tables and figures;
+- ``cli``: ``vbi``.
 """
 
-from .integrators import INTEGRATORS, Integrator, generalized_alpha
-from .result import Result
+from .crossing import Result, Scenario, SolverError, VehiclePass
+from .engines import ENGINES, INTEGRATORS, ExudynOptions, Integrator, ReferenceOptions, generalized_alpha, run
 from .road import Bump, Road, paper_bumps
-from .run import run
-from .scenario import Scenario, VehiclePass
-from .sweep import SweepSpec, aggregate
-from .sweep import sweep as sweep  # noqa: E402 (the function; the module stays importable as scenarios.sweep)
 
 __all__ = [
+    "ENGINES",
     "INTEGRATORS",
     "Bump",
+    "ExudynOptions",
     "Integrator",
+    "ReferenceOptions",
     "Result",
     "Road",
     "Scenario",
-    "SweepSpec",
+    "SolverError",
     "VehiclePass",
-    "aggregate",
     "generalized_alpha",
     "paper_bumps",
     "run",
-    "sweep",
 ]

@@ -7,18 +7,12 @@ import sys
 import time
 from pathlib import Path
 
-VARIANTS = {
-    "PIN-WO": ("pin", "WO"),
-    "PIN-WR": ("pin", "WR"),
-    "ELASTO-WO": ("elastomeric", "WO"),
-    "ELASTO-WR": ("elastomeric", "WR"),
-}
+from .paper.cases import VARIANTS
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
-    from bridge_ffrf import reduce_bridge
-    from bridge_ffrf.modes import write_modes_report
-    from bridge_ffrf.paper import paper_bridge
+    from bridge_ffrf import paper_bridge, reduce_bridge
+    from bridge_ffrf.mode_plots import write_modes_report
 
     chosen = args.variant or list(VARIANTS)
     modals = {}
@@ -44,13 +38,9 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_road(args: argparse.Namespace) -> int:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from .road import Road
-    from .road_plots import plot_profile, plot_road_psd
+    from .road.io import write_profile_csv
+    from .road.plots import write_road_figures
 
     if args.iso_class:
         road = Road.iso8608(args.iso_class, seed=args.seed)
@@ -58,30 +48,16 @@ def _cmd_road(args: argparse.Namespace) -> int:
         road = Road.paper(seed=args.seed, bumps=not args.no_bumps)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
-    ax = plot_road_psd(road)
-    ax.set_title(f"road roughness PSD ({road.description['generator']}, seed {args.seed})")
-    ax.figure.tight_layout()
-    ax.figure.savefig(out / "road_psd.png", dpi=110)
-    plt.close(ax.figure)
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5))
-    plot_profile(road, ax=axes[0])
-    plot_profile(road, ax=axes[1], x_range=(-2.0, 2.0))
-    axes[1].set_title("around the A1 joint")
-    fig.tight_layout()
-    fig.savefig(out / "road_profile.png", dpi=110)
-    plt.close(fig)
-    with open(out / "road.csv", "w") as fh:
-        fh.write("x,left,right\n")
-        for xi, zl, zr in zip(road.x, road.elevation(road.x, "left"), road.elevation(road.x, "right"), strict=True):
-            fh.write(f"{xi:.4f},{zl:.9e},{zr:.9e}\n")
+    written = write_road_figures(road, out, f", seed {args.seed}")
+    written.append(write_profile_csv(road, out / "road.csv"))
     sigma = road.elevation_grid.std(axis=1)
     target = road.description.get("variance_target", 0.0) ** 0.5
     print(
         f"road {road.description['generator']} seed {args.seed}: x {road.x_range} m, "
         f"sigma left {1e3 * sigma[0]:.3f} mm, right {1e3 * sigma[1]:.3f} mm (target {1e3 * target:.3f} mm)"
     )
-    for name in ("road_psd.png", "road_profile.png", "road.csv"):
-        print(f"wrote {out / name}")
+    for path in written:
+        print(f"wrote {path}")
     return 0
 
 
@@ -93,7 +69,7 @@ def _load_scenario(path: Path):
     namespace = runpy.run_path(str(path), run_name="vbi_scenario")
     if "scenario" not in namespace:
         raise ValueError(f"{path} must define a variable named 'scenario' (a scenarios.Scenario)")
-    from .scenario import Scenario
+    from .crossing import Scenario
 
     sc = namespace["scenario"]
     if not isinstance(sc, Scenario):
@@ -102,14 +78,14 @@ def _load_scenario(path: Path):
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .run import run
+    from .engines import run
 
     sc = _load_scenario(args.scenario)
     out = args.out or Path("vbi-output") / f"{args.scenario.stem}.npz"
     out.parent.mkdir(parents=True, exist_ok=True)
     print(
         f"running {args.scenario} ({len(sc.passes)} vehicle pass(es), {sc.bridge.n_modes} modes, "
-        f"integrator {sc.integrator}, step {sc.step_size:g} s) ...",
+        f"engine {args.engine}, step {sc.step_size:g} s) ...",
         flush=True,
     )
     result = run(sc, engine=args.engine)
@@ -124,72 +100,57 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _paper_crossing(n_modes: int = 120, bearings: str = "elastomeric", section: str = "WO"):
-    from bridge_ffrf import reduce_bridge
-    from bridge_ffrf.paper import paper_bridge
-    from vehicles import paper_truck
-
-    from .road import Road
-    from .scenario import Scenario, VehiclePass
-
-    return Scenario(
-        bridge=reduce_bridge(paper_bridge(bearings, section), n_modes=n_modes),
-        road=Road.paper(seed=0),
-        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
-        observe=["Node11", "Node74", "A1_G1"],
-    )
-
-
 def _cmd_integrators(args: argparse.Namespace) -> int:
-    import matplotlib
+    from .engines import INTEGRATORS
+    from .paper import CONVERGING_METRICS, PAPER_METRICS, paper_crossing
+    from .studies import integrator_report, report_csv, report_markdown
+    from .studies.plots import write_work_precision
 
-    matplotlib.use("Agg")
-    from .integrators import INTEGRATORS
-    from .studies import integrator_report, plot_work_precision, report_csv, report_markdown
-
-    sc = _load_scenario(args.scenario) if args.scenario else _paper_crossing()
+    if args.scenario:
+        if not args.metrics:
+            raise ValueError("a scenario file needs --metrics (e.g. --metrics peak:span1_mid.acceleration)")
+        sc, metrics, shown = _load_scenario(args.scenario), args.metrics, None
+    else:
+        sc, metrics = paper_crossing(), args.metrics or list(PAPER_METRICS)
+        shown = [m for m in CONVERGING_METRICS if m in metrics] or None
     labels = list(INTEGRATORS) + ["reference"]
-    rows = integrator_report(sc, labels, args.steps, args.reference_step, metric_names=args.metrics)
+    rows = integrator_report(sc, labels, args.steps, args.reference_step, metrics)
     args.out.mkdir(parents=True, exist_ok=True)
     command = (
         "vbi integrators "
-        + (str(args.scenario) if args.scenario else "")
-        + f" --steps {' '.join(f'{h:g}' for h in args.steps)} --reference-step {args.reference_step:g}"
+        + (f"{args.scenario} " if args.scenario else "")
+        + f"--steps {' '.join(f'{h:g}' for h in args.steps)} --reference-step {args.reference_step:g}"
+        + (f" --metrics {' '.join(args.metrics)}" if args.metrics else "")
     )
-    (args.out / "integrators.md").write_text(
-        "# Integrator report\n\n" + report_markdown(rows, command.replace("  ", " "))
-    )
+    (args.out / "integrators.md").write_text("# Integrator report\n\n" + report_markdown(rows, command))
     (args.out / "integrators.csv").write_text(report_csv(rows))
-    axes = plot_work_precision(rows)
-    axes[1].set_title(
-        "work-precision, paper crossing" if not args.scenario else f"work-precision, {args.scenario.name}"
-    )
-    axes[0].figure.tight_layout()
-    axes[0].figure.savefig(args.out / "work_precision.png", dpi=110)
+    title = f"work-precision, {args.scenario.name}" if args.scenario else "work-precision, paper crossing"
+    write_work_precision(rows, args.out / "work_precision.png", shown, title)
     for name in ("integrators.md", "integrators.csv", "work_precision.png"):
         print(f"wrote {args.out / name}")
     return 0
 
 
 def _cmd_convergence(args: argparse.Namespace) -> int:
-    from bridge_ffrf import reduce_bridge
-    from bridge_ffrf.paper import paper_bridge
+    from bridge_ffrf import paper_bridge, reduce_bridge
 
+    from .paper import PAPER_METRICS, paper_crossing
     from .studies import convergence_markdown, convergence_study
 
-    base = _paper_crossing(n_modes=10)
+    base = paper_crossing(n_modes=10)
     full = reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=max(args.modes))
 
     def scenario_for(h, n):
         return base.with_(bridge=full.truncated(n), step_size=h)
 
-    study = convergence_study(scenario_for, sorted(args.steps, reverse=True), sorted(args.modes))
+    study = convergence_study(scenario_for, sorted(args.steps, reverse=True), sorted(args.modes), PAPER_METRICS)
     args.out.mkdir(parents=True, exist_ok=True)
     command = (
         f"vbi convergence --steps {' '.join(f'{h:g}' for h in args.steps)} "
         f"--modes {' '.join(str(m) for m in args.modes)}"
     )
-    text = convergence_markdown(study, full, command)
+    title = "Convergence in step size and number of modes (paper crossing, ELASTO-WO, truck at 100 km/h)"
+    text = convergence_markdown(study, full.frequencies_hz, command, title)
     (args.out / "convergence.md").write_text(text)
     print(text)
     print(f"wrote {args.out / 'convergence.md'}")
@@ -200,10 +161,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     import json
     import runpy
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from .sweep import SweepSpec, aggregate, plot_metric, sweep
+    from .sweep import SweepSpec, aggregate, sweep
+    from .sweep.plots import write_metric_plots
 
     if not args.spec.exists():
         raise ValueError(f"sweep file {args.spec} does not exist")
@@ -223,14 +182,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     by = [k for k in spec.grid] or [None]
     summary = {str(b): aggregate(records, b) for b in by}
     (Path(store) / "aggregate.json").write_text(json.dumps(summary, indent=1, default=str))
-    for b in by:
-        if b is None:
-            continue
-        for m in spec.metrics:
-            ax = plot_metric(records, b, m)
-            ax.figure.tight_layout()
-            ax.figure.savefig(Path(store) / f"{m.replace(':', '_')}_vs_{b}.png", dpi=100)
-            matplotlib.pyplot.close(ax.figure)
+    write_metric_plots(records, [b for b in by if b is not None], spec.metrics, store)
     print(f"{len(records)} cases in {store}; aggregate.json and plots written")
     return 0
 
@@ -253,7 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_road)
     p = sub.add_parser("run", help="run a scenario file (a Python file defining `scenario`) and save its Result")
     p.add_argument("scenario", type=Path)
-    p.add_argument("--engine", default="exudyn")
+    p.add_argument("--engine", default="exudyn", help="engine name (exudyn or reference; default exudyn)")
     p.add_argument("--out", type=Path, help="default: vbi-output/<file stem>.npz")
     p.set_defaults(func=_cmd_run)
     p = sub.add_parser("integrators", help="every integrator over a step ladder against a converged solution")
@@ -261,7 +213,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4])
     p.add_argument("--reference-step", type=float, default=1.25e-4)
     p.add_argument(
-        "--metrics", nargs="+", help="metric names (default: the paper metrics), e.g. peak:span1_mid.acceleration"
+        "--metrics",
+        nargs="+",
+        help="metric names, e.g. peak:span1_mid.acceleration dyn-rms:support0 (default for the paper crossing: "
+        "its five metrics)",
     )
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "integrators")
     p.set_defaults(func=_cmd_integrators)
@@ -285,7 +240,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "paper":  # the study has its own parser (also `python -m scenarios.paper`)
-        from .paper import main as paper_main
+        from .paper.study import main as paper_main
 
         return paper_main(argv[1:])
     args = build_parser().parse_args(argv)

@@ -1,4 +1,4 @@
-"""beam_bridge against closed forms (REFERENCES.md, "Closed forms for tests")."""
+"""beam_bridge against closed forms (closed forms listed with their sources in docs/references.md)."""
 
 import numpy as np
 import pytest

@@ -2,8 +2,8 @@
 
 import numpy as np
 
+from scenarios import Result
 from scenarios.cli import main
-from scenarios.result import Result
 
 SCENARIO = """
 from bridge_ffrf import beam_bridge, reduce_bridge

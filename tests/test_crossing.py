@@ -5,10 +5,8 @@ import os
 import numpy as np
 import pytest
 
-from bridge_ffrf import beam_bridge, reduce_bridge
-from bridge_ffrf.paper import paper_bridge
-from scenarios import Result, Road, Scenario, VehiclePass, run
-from scenarios.exudyn_engine import SolverError
+from bridge_ffrf import beam_bridge, paper_bridge, reduce_bridge
+from scenarios import ExudynOptions, Result, Road, Scenario, SolverError, VehiclePass, run
 from vehicles import MovingForce, SprungMass, paper_truck
 
 EI, MASS, L = 1e10, 1e4, 30.0
@@ -19,7 +17,7 @@ def paper_modal(tmp_path_factory):
     return reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=40, cache_dir=tmp_path_factory.mktemp("cache"))
 
 
-@pytest.mark.parametrize("form", ["kinematic", "ffrf", "modal"])
+@pytest.mark.parametrize("form", ["ffrf-modal", "ffrf-full", "modal"])
 def test_assembled_bridge_has_the_modal_frequencies(paper_modal, form):
     import exudyn as exu
 
@@ -35,7 +33,8 @@ def test_assembled_bridge_has_the_modal_frequencies(paper_modal, form):
 
 
 def fryba_midspan(t, v, P=1e5, terms=200):
-    """Fryba's series (REFERENCES.md) for a constant force on a simply supported beam;
+    """Fryba's series for a constant force on a simply supported beam (Fryba, Vibration of
+    Solids and Structures under Moving Loads, 1999, Ch. 1);
     a resonant term (j = alpha) takes its limit (sin j^2 w1 t - j^2 w1 t cos j^2 w1 t) / (2 j^4)."""
     f1 = np.pi / (2 * L**2) * np.sqrt(EI / MASS)
     w1, om, al = 2 * np.pi * f1, np.pi * v / L, v / (2 * f1 * L)
@@ -69,7 +68,7 @@ def test_moving_force_against_fryba(alpha):
     # issue: 0.5 % of the peak. Sources: 12 modes (static truncation ~1e-4), lumped-mass
     # frequencies (6e-5), Newmark period error at >= 2000 steps per crossing
     assert np.abs(w - exact).max() < 5e-3 * np.abs(exact).max()
-    if alpha == 1.0:  # REFERENCES.md: dynamic coefficient 96/(2 pi^3) = 1.5481 at alpha = 1
+    if alpha == 1.0:  # Fryba (1999), Sec. 1.3: dynamic coefficient 96/(2 pi^3) = 1.5481 at alpha = 1
         static = 1e5 * L**3 / (48 * EI)
         assert np.abs(exact).max() / static == pytest.approx(1.5481, rel=2e-3)
 
@@ -142,7 +141,7 @@ def test_mirroring_the_lateral_position_mirrors_the_response(paper_modal):
     np.testing.assert_allclose(left["truck.axle2_left.load"], right["truck.axle2_right.load"], rtol=1e-9)
 
 
-def test_kinematic_and_full_ffrf_forms_agree(paper_modal):
+def test_the_three_bridge_forms_agree(paper_modal):
     sc = Scenario(
         bridge=paper_modal,
         road=Road.paper(seed=1),
@@ -153,8 +152,8 @@ def test_kinematic_and_full_ffrf_forms_agree(paper_modal):
     a = run(sc)
     # the frame is fixed, so the FFRF inertia terms vanish: identical equations, round-off;
     # the modal form drops the FFRF object altogether
-    for form in ("ffrf", "modal"):
-        b = run(sc.with_(bridge_form=form))
+    for form in ("ffrf-full", "modal"):
+        b = run(sc, options=ExudynOptions(bridge_form=form))
         for ch in ("Node11.acceleration", "truck.axle2_left.load", "A1_G1.reaction"):
             np.testing.assert_allclose(b[ch], a[ch], atol=1e-9 * np.abs(a[ch]).max(), err_msg=form)
 
@@ -212,12 +211,8 @@ def test_result_save_load_roundtrip(tmp_path, paper_modal):
             ),
             "Node999",
         ),
-        (
-            lambda m: Scenario(
-                bridge=m, road=Road.smooth(), passes=[VehiclePass(paper_truck(), 20.0)], integrator="euler"
-            ),
-            "integrator 'euler'",
-        ),
+        (lambda m: ExudynOptions(integrator="euler"), "integrator 'euler'"),
+        (lambda m: ExudynOptions(bridge_form="kinematic"), "bridge_form"),
         (
             lambda m: run(
                 Scenario(bridge=m, road=Road.smooth(), passes=[VehiclePass(paper_truck(), 20.0, lateral_position=5.0)])
@@ -240,17 +235,16 @@ def test_bad_input_is_named(paper_modal, make, match):
 @pytest.mark.parametrize("integrator, tolerance", [("newmark", 1e-300), ("rk44", 1e-6)])
 def test_solver_failure_states_time_and_step(paper_modal, integrator, tolerance):
     # a tolerance below round-off cannot be met: Newton fails in the first step; rk44 refuses
-    # the kinematic form's massless FFRF coordinates
+    # the ffrf-modal form's massless FFRF coordinates
     sc = Scenario(
         bridge=paper_modal,
         road=Road.paper(seed=0),
         duration=0.5,
-        integrator=integrator,
-        newton_tolerance=tolerance,
         passes=[VehiclePass(paper_truck(), speed=100 / 3.6, name="truck")],
     )
+    options = ExudynOptions(integrator=integrator, newton_tolerance=tolerance)
     with pytest.raises(SolverError, match=integrator + r".*t = .* s \(step \d+ of 500, step size 0.001 s\)"):
-        run(sc)
+        run(sc, options=options)
 
 
 def test_quasistatic_reaction_of_a_slow_force_equals_the_reaction():

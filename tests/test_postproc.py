@@ -8,7 +8,8 @@ from postproc.bands import band_mean_squares
 from postproc.levels import running_mean_square
 
 FS = 1000.0
-JIS_THIRD_OCTAVE_DB = [  # REFERENCES.md: JIS C 1510 table as recollected, 1-80 Hz
+# JIS C 1510 1/3-octave table, 1-80 Hz (docs/references.md; unverified against the standard's text)
+JIS_THIRD_OCTAVE_DB = [
     -5.9,
     -5.2,
     -4.3,
@@ -52,14 +53,14 @@ def test_ten_hertz_sine_levels():
     # 200 whole periods, no padding needed: all energy in one bin, exact to round-off
     assert levels[10] == pytest.approx(60.000, abs=5e-4)
     assert pp.overall_level(levels) == pytest.approx(60.000, abs=5e-4)
-    # JIS vertical weighting at 10 Hz is -2.4 dB (REFERENCES.md table): 57.6 dB, issue's 0.1 dB
+    # JIS vertical weighting at 10 Hz is -2.4 dB (JIS C 1510 table, docs/references.md): 57.6 dB, issue's 0.1 dB
     assert pp.vibration_level(x, FS) == pytest.approx(57.6, abs=0.1)
 
 
 def test_jis_weighting_reproduces_references_table():
     centres = pp.third_octave_bands((1.0, 80.0))["centre"]
     gain_db = 20 * np.log10(pp.weighting("jis-vertical", centres))
-    # table values are given to 0.1 dB; REFERENCES.md: the realisation matches to <= 0.05 dB
+    # table values are given to 0.1 dB; the BS 6841 Wg realisation matches to <= 0.05 dB
     np.testing.assert_allclose(gain_db, JIS_THIRD_OCTAVE_DB, atol=0.05)
     octave = 20 * np.log10(pp.weighting("jis-vertical", [1, 2, 4, 8, 16, 31.5, 63]))
     # octave points are whole dB: half a dB is their own rounding

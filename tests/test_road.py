@@ -5,7 +5,8 @@ import pytest
 from scipy import signal
 
 from scenarios import Bump, Road, paper_bumps
-from scenarios.roughness import ISO8608PSD, PaperPSD, isotropic_coherence, sample_components
+from scenarios.road.psd import ISO8608PSD, PaperPSD, isotropic_coherence
+from scenarios.road.synthesis import sample_components
 
 OCTAVES = [(lo, min(2 * lo, 5.0)) for lo in 0.05 * 2.0 ** np.arange(7)]  # 0.05 .. 5 c/m
 N_REAL, LENGTH, STEP, NPERSEG = 8, 2000.0, 0.05, 8192
@@ -13,7 +14,7 @@ N_REAL, LENGTH, STEP, NPERSEG = 8, 2000.0, 0.05, 8192
 
 def test_paper_psd_values_from_references():
     s = PaperPSD()
-    assert s(0.1) == pytest.approx(8.0e-6, rel=1e-12)  # REFERENCES.md: S(0.1) = 8.0e-6 m^3
+    assert s(0.1) == pytest.approx(8.0e-6, rel=1e-12)  # paper Eq. 11 at 0.1 c/m: S(0.1) = 8.0e-6 m^3
     assert s.variance((0.01, 10.0)) * 1e4 == pytest.approx(0.027368, rel=1e-4)  # cm^2, closed form
 
 
@@ -131,7 +132,7 @@ def test_haversine_rigid_follower_acceleration():
     b = paper_bumps()[0]
     v, h = 100 / 3.6, 1e-7
     curvature = (b.evaluate(np.array([b.position + h]))[1] - b.evaluate(np.array([b.position]))[1]) / h
-    # REFERENCES.md: 400.55 m/s^2 for 16 mm x 0.78 m at 100 km/h; forward difference O(h)
+    # closed form h/2 (2 pi v / L)^2: 400.55 m/s^2 for 16 mm x 0.78 m at 100 km/h; forward difference O(h)
     assert (v**2 * curvature)[0] == pytest.approx(400.55, rel=1e-5)
 
 
@@ -204,7 +205,7 @@ def test_psd_plot(tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    from scenarios.road_plots import plot_profile, plot_road_psd
+    from scenarios.road.plots import plot_profile, plot_road_psd
 
     road = Road.paper(seed=0)
     ax = plot_road_psd(road)

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from bridge_ffrf import reduce_bridge
-from bridge_ffrf.paper import paper_bridge
+from bridge_ffrf import paper_bridge, reduce_bridge
 from scenarios import Road, Scenario, VehiclePass
-from scenarios.studies import METRICS, converged_choice, integrator_report, metric_errors, report_csv, report_markdown
+from scenarios.paper import PAPER_METRICS
+from scenarios.studies import converged_choice, integrator_report, metric_errors, report_csv, report_markdown
 from vehicles import paper_truck
 
 
@@ -23,29 +23,27 @@ def scenario(tmp_path_factory):
 
 
 def test_integrator_report_rows_and_failures(scenario):
-    rows = integrator_report(scenario, ["newmark", "rk44", "reference"], [2e-3], 1e-3, progress=lambda *_: None)
+    rows = integrator_report(
+        scenario, ["newmark", "rk44", "reference"], [2e-3], 1e-3, PAPER_METRICS, progress=lambda *_: None
+    )
     status = {r.label: r.status for r in rows}
     assert status["newmark"] == "ok" and status["reference"] == "ok"
     assert status["rk44"].startswith("failed")  # reported, not raised
     newmark = next(r for r in rows if r.label == "newmark")
     reference = next(r for r in rows if r.label == "reference")
     # the same scheme at the same step: Exudyn's Newmark and the reference agree (1e-4 bound)
-    for m in METRICS:
+    for m in PAPER_METRICS:
         assert newmark.errors[m] == pytest.approx(reference.errors[m], abs=1e-4)
     md, csv = report_markdown(rows, "vbi integrators"), report_csv(rows)
     assert "| rk44 | 0.002 | failed" in md and csv.count("\n") == 4
 
 
 def test_metric_errors_and_converged_choice():
-    base = dict.fromkeys(METRICS, 100.0)
-    assert metric_errors(dict(base, ovl_Node11=100.3), base)["ovl_Node11"] == pytest.approx(0.3)  # dB
-    assert metric_errors(dict(base, peak_wheel_load=101.0), base)["peak_wheel_load"] == pytest.approx(0.01)
-    ladder = [
-        (4, dict(base, peak_wheel_load=110.0)),
-        (2, dict(base, peak_wheel_load=100.5)),
-        (1, dict(base, peak_wheel_load=100.2)),
-        (0.5, base),
-    ]
+    base = dict.fromkeys(PAPER_METRICS, 100.0)
+    ovl, load = "ovl:Node11.acceleration", "max:*.load"
+    assert metric_errors({**base, ovl: 100.3}, base)[ovl] == pytest.approx(0.3)  # dB
+    assert metric_errors({**base, load: 101.0}, base)[load] == pytest.approx(0.01)
+    ladder = [(4, {**base, load: 110.0}), (2, {**base, load: 100.5}), (1, {**base, load: 100.2}), (0.5, base)]
     assert converged_choice(ladder) == 2  # from 2 on, every entry within 1 % of the finest
     assert np.isfinite(list(base.values())).all()
 
@@ -62,12 +60,10 @@ def test_integrator_report_with_named_metrics_on_any_bridge():
         observe=["span1_mid"],
     )
     names = ["peak:span1_mid.acceleration", "max:car.wheel.load"]
-    rows = integrator_report(
-        sc, ["newmark", "reference"], [2e-3, 1e-3], 2.5e-4, progress=lambda *_: None, metric_names=names
-    )
+    rows = integrator_report(sc, ["newmark", "reference"], [2e-3, 1e-3], 2.5e-4, names, progress=lambda *_: None)
     assert all(r.status == "ok" and list(r.errors) == names for r in rows)
     coarse, fine = (next(r for r in rows if r.label == "newmark" and r.step_size == h) for h in (2e-3, 1e-3))
     assert abs(fine.errors["max:car.wheel.load"]) < abs(coarse.errors["max:car.wheel.load"])  # converging
     assert "peak:span1_mid.acceleration [rel.]" in report_markdown(rows, "vbi integrators case.py")
-    with pytest.raises(ValueError, match="paper metrics need"):
-        integrator_report(sc, ["newmark"], [1e-3], 5e-4, progress=lambda *_: None)
+    with pytest.raises(ValueError, match="Node11.acceleration"):  # the paper's metrics need the paper's nodes
+        integrator_report(sc, ["newmark"], [1e-3], 5e-4, PAPER_METRICS, progress=lambda *_: None)

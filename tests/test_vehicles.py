@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vehicles import MovingForce, QuarterCar, SprungMass, Truck8DOF, paper_truck
-from vehicles.vehicles import TABLE3
+from vehicles.truck import TABLE3
 
 
 def test_paper_truck_matches_table3():

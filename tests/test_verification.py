@@ -5,9 +5,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from bridge_ffrf import beam_bridge, reduce_bridge
-from bridge_ffrf.paper import paper_bridge
-from scenarios import Road, Scenario, VehiclePass, run
+from bridge_ffrf import beam_bridge, paper_bridge, reduce_bridge
+from scenarios import ExudynOptions, Road, Scenario, VehiclePass, run
 from vehicles import MovingForce, SprungMass, paper_truck
 
 EI, MASS, L = 1e10, 1e4, 30.0
@@ -23,11 +22,10 @@ def test_reference_engine_agrees_with_exudyn_on_the_paper_crossing(paper_modal):
         bridge=paper_modal,
         road=Road.paper(seed=0),
         duration=2.0,
-        newton_tolerance=1e-10,
         observe=["Node11", "Node74", "V1"],
         passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
     )
-    a = run(sc)
+    a = run(sc, options=ExudynOptions(newton_tolerance=1e-10))
     b = run(sc, engine="reference")
     channels = [c for c in a.channels if c.endswith(".load") or c.split(".")[0] in ("Node11", "Node74", "V1")]
     channels = [c for c in channels if c.endswith((".load", ".acceleration"))]
@@ -109,7 +107,8 @@ def test_second_order_integrators(engine, integrator):
         errors = []
         for h in (4e-3, 2e-3, 1e-3):
             sc = sprung_mass_scenario(h, modal, duration=1.0)
-            r = run(sc.with_(integrator=integrator) if engine == "exudyn" else sc, engine=engine)
+            options = ExudynOptions(integrator=integrator) if engine == "exudyn" else None
+            r = run(sc, engine=engine, options=options)
             ref = np.interp(r.time, fine.time, fine[ch])
             errors.append(np.sqrt(np.mean((r[ch] - ref) ** 2)))
         orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -133,7 +132,7 @@ def test_two_span_amplification_converges_with_modes():
             passes=[VehiclePass(MovingForce(1e5), 25.0, start_position=0.0, name="F")],
         )
         w = run(sc, engine="reference")["span1_mid.displacement"]
-        static = 23 * 1e5 * 20.0**3 / (1536 * EI)  # REFERENCES.md: load at midspan of span 1
+        static = 23 * 1e5 * 20.0**3 / (1536 * EI)  # two-span beam, load at midspan of span 1 (docs/references.md)
         daf.append(w.max() / static)
     changes = np.abs(np.diff(daf))
     # symmetric and antisymmetric modes enter alternately, so the changes are not monotone;
@@ -144,11 +143,11 @@ def test_two_span_amplification_converges_with_modes():
 
 @pytest.mark.parametrize("name", ["rk44", "rk67", "explicit-euler"])
 def test_explicit_methods_are_reported_not_crashing(name):
-    from scenarios.exudyn_engine import SolverError
+    from scenarios import SolverError
 
     sc = sprung_mass_scenario(1e-3, duration=0.05)
     with pytest.raises(SolverError, match=name):
-        run(sc.with_(integrator=name))
+        run(sc, options=ExudynOptions(integrator=name))
 
 
 def test_damped_newmark_is_first_order():
@@ -157,7 +156,7 @@ def test_damped_newmark_is_first_order():
     fine = run(sprung_mass_scenario(1.25e-4, modal, duration=1.0), engine="reference")
     errors = []
     for h in (4e-3, 2e-3, 1e-3):
-        r = run(sprung_mass_scenario(h, modal, duration=1.0).with_(integrator="newmark-damped"))
+        r = run(sprung_mass_scenario(h, modal, duration=1.0), options=ExudynOptions(integrator="newmark-damped"))
         ref = np.interp(r.time, fine.time, fine["m.mass.z.displacement"])
         errors.append(np.sqrt(np.mean((r["m.mass.z.displacement"] - ref) ** 2)))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))

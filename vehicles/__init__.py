@@ -1,7 +1,9 @@
-"""Vehicles: frozen parameter sets, their multibody description and rigid-ground models."""
+"""Vehicles: frozen parameter sets (``simple``, ``truck``), their multibody description and
+rigid-ground linear model (``model``), and the one Exudyn module, ``exudyn_build``."""
 
 from .model import Body, Spring, Tyre, VehicleModel
-from .vehicles import MovingForce, QuarterCar, SprungMass, Truck8DOF, paper_truck
+from .simple import MovingForce, QuarterCar, SprungMass
+from .truck import Truck8DOF, paper_truck
 
 __all__ = [
     "Body",

@@ -5,7 +5,7 @@ constraints to ground, leaving exactly its own DOFs (vertical translation, roll,
 listed), so the truck keeps the paper's 8 DOFs. Suspension elements are Cartesian spring-dampers acting vertically
 between points of the bodies. The vehicle sits in a frame moving with it (constant speed,
 Galilean): its bodies stay at fixed x in Exudyn's world, and the tyre contact, which
-knows where each tyre is on the bridge, is added by ``scenarios.exudyn_engine``. Gravity
+knows where each tyre is on the bridge, is added by ``scenarios.engines.exudyn_engine``. Gravity
 is not applied: coordinates are deviations from static equilibrium, and the static tyre
 loads go to the bridge as part of the contact force.
 """
@@ -14,9 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .model import VehicleModel
-
-_COORD = {"z": 2, "rx": 3, "ry": 4}
+from .model import NODE_COORDINATE, VehicleModel
 
 
 @dataclass(frozen=True)
@@ -78,18 +76,4 @@ def add_vehicle(mbs, model: VehicleModel, name: str, origin: tuple[float, float]
 
 def _held_coordinates(dofs: tuple[str, ...]) -> list[int]:
     """Rxyz node coordinates (x, y, z, rx, ry, rz) that a body with these DOFs must hold."""
-    return [i for i in range(6) if i not in {_COORD[d] for d in dofs}]
-
-
-def tyre_coordinate_rows(model: VehicleModel, node_order: list[str]) -> list[list[tuple[int, float]]]:
-    """For each tyre: (index into the concatenated 6-coordinate blocks of ``node_order``,
-    coefficient) giving the vertical displacement of the tyre's axle point."""
-    xs = {b.name: b.x for b in model.bodies}
-    rows = []
-    for t in model.tyres:
-        if not t.body:
-            rows.append([])
-            continue
-        base = 6 * node_order.index(t.body)
-        rows.append([(base + _COORD["z"], 1.0), (base + _COORD["rx"], t.y), (base + _COORD["ry"], -(t.x - xs[t.body]))])
-    return rows
+    return [i for i in range(6) if i not in {NODE_COORDINATE[d] for d in dofs}]

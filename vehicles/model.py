@@ -19,6 +19,8 @@ import numpy as np
 
 GRAVITY = 9.80665
 DOF_NAMES = ("z", "rx", "ry")
+#: Index of each DOF in a rigid-body node's coordinates (x, y, z, rx, ry, rz).
+NODE_COORDINATE = {"z": 2, "rx": 3, "ry": 4}
 
 
 def _positive(owner: str, name: str, value: float, allow_zero: bool = False) -> None:
@@ -93,6 +95,34 @@ class VehicleModel:
                 continue
             row[i] = {"z": 1.0, "rx": y, "ry": -(x - b.x)}[d]
         return row
+
+    @property
+    def tyre_bodies(self) -> tuple[str, ...]:
+        """Names of the bodies that carry tyres, in body order."""
+        return tuple(b.name for b in self.bodies if any(t.body == b.name for t in self.tyres))
+
+    def tyre_node_rows(self, node_order: tuple[str, ...] | list[str]) -> list[list[tuple[int, float]]]:
+        """Each tyre's axle-point vertical displacement in rigid-body node coordinates.
+
+        The coordinates are the concatenated 6-blocks (x, y, z, rx, ry, rz) of the bodies in
+        ``node_order`` (small rotations: z + rx y - ry (x - x_body), as ``tyre_rows``).
+        Returns, per tyre, a list of (index, coefficient); empty for a tyre without a body.
+        """
+        xs = {b.name: b.x for b in self.bodies}
+        rows = []
+        for t in self.tyres:
+            if not t.body:
+                rows.append([])
+                continue
+            base = 6 * list(node_order).index(t.body)
+            rows.append(
+                [
+                    (base + NODE_COORDINATE["z"], 1.0),
+                    (base + NODE_COORDINATE["rx"], t.y),
+                    (base + NODE_COORDINATE["ry"], -(t.x - xs[t.body])),
+                ]
+            )
+        return rows
 
     def tyre_rows(self) -> np.ndarray:
         """(n_tyres, n_coordinates): vertical displacement of each tyre's axle point."""

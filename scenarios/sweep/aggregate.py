@@ -1,4 +1,4 @@
-"""Aggregation of sweep records: statistics per parameter value, exceedance, plots."""
+"""Aggregation of sweep records: statistics per parameter value and exceedance probabilities."""
 
 from __future__ import annotations
 
@@ -33,29 +33,3 @@ def aggregate(
             stats[m] = s
         out[key] = stats
     return out
-
-
-def plot_metric(records: Mapping[str, dict], by: str, metric: str, ax=None):
-    """Mean and 5-95 % band of ``metric`` against parameter ``by``, with every case as a dot."""
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6, 4))
-    agg = aggregate(records, by)
-    xs = np.array(list(agg))
-    ax.fill_between(
-        xs, [agg[x][metric]["p5"] for x in xs], [agg[x][metric]["p95"] for x in xs], alpha=0.25, label="5-95 %"
-    )
-    ax.plot(xs, [agg[x][metric]["mean"] for x in xs], "-o", label="mean")
-    ax.plot(
-        [r["params"][by] for r in records.values()],
-        [r["metrics"][metric] for r in records.values()],
-        "k.",
-        ms=3,
-        label="cases",
-    )
-    ax.set_xlabel(by)
-    ax.set_ylabel(metric)
-    ax.legend()
-    ax.grid(True, alpha=0.3)
-    return ax

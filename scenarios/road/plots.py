@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from .road import Road
-from .roughness import psd as make_psd
+from .profile import Road
+from .psd import psd as make_psd
 
 
 def road_psd(road: Road, track: str = "left", segment_length: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
@@ -58,3 +58,26 @@ def plot_profile(road: Road, ax=None, x_range: tuple[float, float] | None = None
     ax.legend()
     ax.grid(True, alpha=0.3)
     return ax
+
+
+def write_road_figures(road: Road, out, seed_label: str = "") -> list:
+    """``road_psd.png`` (Welch PSD against the target) and ``road_profile.png`` (the profile and
+    a zoom on the A1 joint) in folder ``out``; returns the paths."""
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    ax = plot_road_psd(road)
+    ax.set_title(f"road roughness PSD ({road.description['generator']}{seed_label})")
+    ax.figure.tight_layout()
+    ax.figure.savefig(out / "road_psd.png", dpi=110)
+    plt.close(ax.figure)
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5))
+    plot_profile(road, ax=axes[0])
+    plot_profile(road, ax=axes[1], x_range=(-2.0, 2.0))
+    axes[1].set_title("around the A1 joint")
+    fig.tight_layout()
+    fig.savefig(out / "road_profile.png", dpi=110)
+    plt.close(fig)
+    return [out / "road_psd.png", out / "road_profile.png"]

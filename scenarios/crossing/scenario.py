@@ -1,4 +1,8 @@
-"""A crossing described as data: bridge, vehicle passes, road, integrator, step, output."""
+"""A crossing described as data: bridge, vehicle passes, road, step, duration, output.
+
+Nothing here is read by one engine only: how an engine integrates (integrator, bridge form,
+Newton tolerance) is that engine's options dataclass (``scenarios.engines``).
+"""
 
 from __future__ import annotations
 
@@ -9,8 +13,7 @@ from typing import Any
 
 from bridge_ffrf.modal import ModalBridge
 
-from .integrators import Integrator, get_integrator
-from .road import Road
+from ..road import Road
 
 DEFAULT_APPROACH_TIME = 0.5  # [s] of travel before the front axle reaches x = 0 (paper Fig. 12: entry at 0.5 s)
 DEFAULT_TAIL = 0.5  # [s] of free vibration after the last axle leaves the bridge
@@ -67,8 +70,6 @@ class Scenario:
     bridge : ModalBridge
     road : Road
     passes : sequence of VehiclePass
-    integrator : str or Integrator
-        Registry name (``scenarios.integrators.INTEGRATORS``), default "newmark".
     step_size : float
         [s], > 0.
     duration : float, optional
@@ -78,26 +79,20 @@ class Scenario:
     observe : sequence
         Deck node names ("Node11", "V1"), bearing names ("A1_G1"), or (name, x, y) probes.
         Every wheel's load is always recorded.
-    bridge_form : str
-        "kinematic" (default) or "ffrf" (``bridge_ffrf.exudyn_body``).
     tyre_lift_off : bool
         No tensile contact force: a tyre that would pull on the road carries zero load.
-    newton_tolerance : float
-        Relative tolerance of the Newton iteration. 1e-6 (default) changed Node11's
-        acceleration of the paper crossing by 1.3e-6 of its peak against 1e-10.
+    metadata : dict
+        Free-form labels copied into the result's metadata (e.g. ``{"case": "PIN-WO-B"}``).
     """
 
     bridge: ModalBridge
     road: Road
     passes: tuple[VehiclePass, ...]
-    integrator: str | Integrator = "newmark"
     step_size: float = 1e-3
     duration: float | None = None
     tail: float = DEFAULT_TAIL
     observe: tuple = ()
-    bridge_form: str = "kinematic"
     tyre_lift_off: bool = True
-    newton_tolerance: float = 1e-6
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -114,11 +109,7 @@ class Scenario:
             raise ValueError(f"Scenario.duration must exceed the step size [s], got {self.duration!r}")
         if not (math.isfinite(self.tail) and self.tail >= 0):
             raise ValueError(f"Scenario.tail must be >= 0 [s], got {self.tail!r}")
-        get_integrator(self.integrator)
-        if not 0 < self.newton_tolerance < 1:
-            raise ValueError(f"Scenario.newton_tolerance must lie in (0, 1), got {self.newton_tolerance!r}")
-        if self.bridge_form not in ("kinematic", "ffrf", "modal"):
-            raise ValueError(f"Scenario.bridge_form must be 'kinematic', 'ffrf' or 'modal', got {self.bridge_form!r}")
+        object.__setattr__(self, "metadata", dict(self.metadata))  # our own copy: the caller's dict stays theirs
         for o in self.observe:
             if isinstance(o, str):
                 if o not in self.bridge.bearing_names:

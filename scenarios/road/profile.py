@@ -8,7 +8,6 @@ consistent; bumps are evaluated analytically on top, so their geometry is exact.
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
 from dataclasses import dataclass, field
@@ -18,103 +17,13 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-from .roughness import (
-    DEFAULT_BAND,
-    DEFAULT_COMPONENTS,
-    sample_components,
-    synthesize_grid,
-)
-from .roughness import psd as make_psd
+from .bumps import TRACK_NAMES, Bump, paper_bumps
+from .io import read_profile_csv
+from .psd import DEFAULT_BAND, DEFAULT_COMPONENTS
+from .psd import psd as make_psd
+from .synthesis import sample_components, synthesize_grid
 
-TRACK_NAMES = ("left", "right")
-BUMP_SHAPES = ("haversine", "half-sine", "trapezoid", "step")
 PAPER_TREAD = 1.86  # [m] Table 3: distance between the wheel tracks
-
-
-@dataclass(frozen=True)
-class Bump:
-    """A bump on one wheel track (or both), superposed on the profile.
-
-    Parameters
-    ----------
-    position : float
-        Bridge coordinate where the bump starts [m].
-    height : float
-        Peak height [m], >= 0 (a dip is not a bump).
-    length : float
-        Length along the road [m], > 0.
-    shape : str
-        ``"haversine"`` h/2 (1 - cos 2 pi s / L) (default; smooth), ``"half-sine"``
-        h sin(pi s / L), ``"trapezoid"`` (linear ramps of ``ramp`` each side),
-        ``"step"`` (h over the whole length; its slope is a Dirac at the edges and is
-        reported as 0).
-    track : str
-        ``"left"``, ``"right"`` or ``"both"``.
-    ramp : float, optional
-        Ramp length of a trapezoid [m]; default L / 4.
-    """
-
-    position: float
-    height: float
-    length: float
-    shape: str = "haversine"
-    track: str = "both"
-    ramp: float | None = None
-
-    def __post_init__(self) -> None:
-        if not math.isfinite(self.position):
-            raise ValueError(f"Bump.position must be finite, got {self.position!r}")
-        if not (math.isfinite(self.height) and self.height >= 0):
-            raise ValueError(f"Bump.height must be >= 0 [m], got {self.height!r}")
-        if not (math.isfinite(self.length) and self.length > 0):
-            raise ValueError(f"Bump.length must be positive [m], got {self.length!r}")
-        if self.shape not in BUMP_SHAPES:
-            raise ValueError(f"unknown Bump.shape {self.shape!r}; valid: {BUMP_SHAPES}")
-        if self.track not in TRACK_NAMES + ("both",):
-            raise ValueError(f"unknown Bump.track {self.track!r}; valid: left, right, both")
-        if self.ramp is not None and not 0 < self.ramp <= self.length / 2:
-            raise ValueError(f"Bump.ramp must lie in (0, length/2], got {self.ramp!r}")
-
-    def applies_to(self, track: str) -> bool:
-        return self.track in (track, "both")
-
-    def evaluate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Elevation [m] and slope [-] of the bump at x [m]."""
-        s = np.asarray(x, float) - self.position
-        L, h = self.length, self.height
-        inside = (s >= 0) & (s <= L)
-        z = np.zeros_like(s)
-        dz = np.zeros_like(s)
-        si = s[inside]
-        if self.shape == "haversine":
-            z[inside] = 0.5 * h * (1 - np.cos(2 * np.pi * si / L))
-            dz[inside] = 0.5 * h * 2 * np.pi / L * np.sin(2 * np.pi * si / L)
-        elif self.shape == "half-sine":
-            z[inside] = h * np.sin(np.pi * si / L)
-            dz[inside] = h * np.pi / L * np.cos(np.pi * si / L)
-        elif self.shape == "trapezoid":
-            r = self.ramp if self.ramp is not None else L / 4
-            up, down = si < r, si > L - r
-            zi = np.full_like(si, h)
-            zi[up] = h * si[up] / r
-            zi[down] = h * (L - si[down]) / r
-            di = np.zeros_like(si)
-            di[up] = h / r
-            di[down] = -h / r
-            z[inside], dz[inside] = zi, di
-        else:  # step
-            z[inside] = h
-        return z, dz
-
-
-def paper_bumps(joint: float = 0.0) -> tuple[Bump, Bump]:
-    """The A1-joint bumps measured in the paper (Sec. 3.3): 16 mm x 780 mm on the left
-    wheel path, 14 mm x 780 mm on the right. The shape is not given: haversine; centred
-    on the joint at x = ``joint`` (our assumption)."""
-    return (
-        Bump(position=joint - 0.39, height=0.016, length=0.78, track="left"),
-        Bump(position=joint - 0.39, height=0.014, length=0.78, track="right"),
-    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -224,7 +133,7 @@ class Road:
         bumps=(),
         **psd_params,
     ) -> Road:
-        """A random profile from a named PSD (see ``scenarios.roughness.GENERATORS``).
+        """A random profile from a named PSD (see ``scenarios.road.psd.GENERATORS``).
 
         Parameters
         ----------
@@ -308,37 +217,7 @@ class Road:
         """A measured profile from a CSV file with header ``x,left,right`` (metres).
 
         ``x`` must be uniformly spaced and increasing; slopes are taken by second-order
-        central differences (``numpy.gradient``).
+        central differences (``numpy.gradient``). See ``scenarios.road.io``.
         """
-        path = Path(path)
-        rows: list[list[float]] = []
-        with open(path, newline="") as fh:
-            reader = csv.reader(fh)
-            header = [h.strip().lower() for h in next(reader, [])]
-            if header != ["x", "left", "right"]:
-                raise ValueError(f"{path}: header must be 'x,left,right', got {','.join(header)!r}")
-            for lineno, row in enumerate(reader, start=2):
-                if not row or all(not c.strip() for c in row):
-                    continue
-                if len(row) != 3:
-                    raise ValueError(f"{path}, line {lineno}: expected 3 columns, got {len(row)}")
-                try:
-                    values = [float(c) for c in row]
-                except ValueError:
-                    raise ValueError(f"{path}, line {lineno}: not a number in {row!r}") from None
-                if not all(math.isfinite(v) for v in values):
-                    raise ValueError(f"{path}, line {lineno}: non-finite value in {row!r}")
-                rows.append(values)
-        if len(rows) < 3:
-            raise ValueError(f"{path}: needs at least 3 data rows, got {len(rows)}")
-        data = np.array(rows)
-        x = data[:, 0]
-        steps = np.diff(x)
-        if np.any(steps <= 0):
-            raise ValueError(f"{path}: x must increase strictly (line {int(np.argmax(steps <= 0)) + 3})")
-        if np.ptp(steps) > 1e-6 * steps.mean():
-            raise ValueError(f"{path}: x must be uniformly spaced (steps from {steps.min():g} to {steps.max():g} m)")
-        dx = float(steps.mean())
-        elev = data[:, 1:].T
-        slope = np.gradient(elev, dx, axis=1, edge_order=2)
-        return cls(float(x[0]), dx, elev, slope, tuple(bumps), {"generator": "csv", "path": str(path)})
+        x0, dx, elev, slope = read_profile_csv(path)
+        return cls(x0, dx, elev, slope, tuple(bumps), {"generator": "csv", "path": str(path)})

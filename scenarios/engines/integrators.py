@@ -1,4 +1,4 @@
-"""Time integrators by name (STYLE.md: strategies from a registry).
+"""The Exudyn engine's time integrators by name (a registry; the engine's ``integrator`` option).
 
 Contract of an entry: ``solver`` names the Exudyn ``DynamicSolverType``; ``configure``
 sets its options on a ``SimulationSettings``; ``implicit`` says whether Newton

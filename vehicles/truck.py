@@ -1,9 +1,9 @@
-"""Vehicle parameter sets (frozen, SI units) and the paper's calibrated truck.
+"""The paper's three-axle truck (its Fig. 1 / Eq. 6) as a frozen parameter set, and its
+calibration to Table 3.
 
-``Truck8DOF``: the paper's Fig. 1 / Eq. 6 three-axle truck: body bounce, roll, pitch; front
-axle hop and tramp; tandem axle hop, tramp and windup. The rear suspension acts at the
-tandem centre (walking beam) and the tandem's two axles sit +-``tandem_spacing``/2 from it.
-``QuarterCar``, ``SprungMass`` and ``MovingForce`` are the classical simpler models.
+``Truck8DOF``: body bounce, roll, pitch; front axle hop and tramp; tandem axle hop, tramp and
+windup. The rear suspension acts at the tandem centre (walking beam) and the tandem's two
+axles sit +-``tandem_spacing``/2 from it.
 """
 
 from __future__ import annotations
@@ -13,77 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import GRAVITY, Body, Spring, Tyre, VehicleModel, _positive
-
-
-@dataclass(frozen=True)
-class MovingForce:
-    """A constant vertical force [N], downward."""
-
-    force: float
-
-    def __post_init__(self) -> None:
-        _positive("MovingForce", "force", self.force)
-
-    def model(self) -> VehicleModel:
-        return VehicleModel("moving_force", (), (), (Tyre("point", "", 0.0, 0.0, 0.0, 0.0),), (float(self.force),))
-
-    def natural_frequencies_hz(self) -> np.ndarray:
-        return np.zeros(0)
-
-
-@dataclass(frozen=True)
-class SprungMass:
-    """One mass [kg] on a spring [N/m] and dashpot [N s/m] that rides on the road."""
-
-    mass: float
-    stiffness: float
-    damping: float = 0.0
-
-    def __post_init__(self) -> None:
-        _positive("SprungMass", "mass", self.mass)
-        _positive("SprungMass", "stiffness", self.stiffness)
-        _positive("SprungMass", "damping", self.damping, allow_zero=True)
-
-    def model(self) -> VehicleModel:
-        body = Body("mass", self.mass, 1.0, 1.0, ("z",), 0.0, 1.0)
-        return VehicleModel(
-            "sprung_mass", (body,), (), (Tyre("wheel", "mass", 0.0, 0.0, self.stiffness, self.damping),)
-        )
-
-    def natural_frequencies_hz(self) -> np.ndarray:
-        return self.model().natural_frequencies_hz()
-
-
-@dataclass(frozen=True)
-class QuarterCar:
-    """Sprung body on a suspension over an axle on a tyre: masses [kg], stiffnesses [N/m],
-    dampings [N s/m]."""
-
-    body_mass: float
-    axle_mass: float
-    suspension_stiffness: float
-    suspension_damping: float
-    tyre_stiffness: float
-    tyre_damping: float = 0.0
-
-    def __post_init__(self) -> None:
-        for f in ("body_mass", "axle_mass", "suspension_stiffness", "tyre_stiffness"):
-            _positive("QuarterCar", f, getattr(self, f))
-        for f in ("suspension_damping", "tyre_damping"):
-            _positive("QuarterCar", f, getattr(self, f), allow_zero=True)
-
-    def model(self) -> VehicleModel:
-        bodies = (
-            Body("body", self.body_mass, 1.0, 1.0, ("z",), 0.0, 1.2),
-            Body("axle", self.axle_mass, 1.0, 1.0, ("z",), 0.0, 0.5),
-        )
-        springs = (Spring("suspension", "body", "axle", 0.0, 0.0, self.suspension_stiffness, self.suspension_damping),)
-        return VehicleModel(
-            "quarter_car", bodies, springs, (Tyre("wheel", "axle", 0.0, 0.0, self.tyre_stiffness, self.tyre_damping),)
-        )
-
-    def natural_frequencies_hz(self) -> np.ndarray:
-        return self.model().natural_frequencies_hz()
 
 
 @dataclass(frozen=True)

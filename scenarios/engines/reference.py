@@ -5,7 +5,7 @@ vehicle's linear equations (M a'' + C a' + K a = B^T (P - W), suspension only in
 integrated with Newmark beta = 1/4, gamma = 1/2. Within each step the accelerations are
 iterated (paper steps 1-3): from the assumed accelerations at t + h, Newmark gives
 displacements and velocities; the wheel loads follow from the contact kernel
-(``scenarios.contact``, shared with the Exudyn engine); the bridge equations are solved
+(``scenarios.crossing.contact``, shared with the Exudyn engine); the bridge equations are solved
 exactly per mode and the vehicle's through its factored effective matrix; the iteration
 stops when the largest relative change of the accelerations is below ``tolerance`` (the
 paper uses 1e-3). One iteration costs O(modes x wheels).
@@ -13,40 +13,61 @@ paper uses 1e-3). One iteration costs O(modes x wheels).
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import time as _time
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 
-from .contact import ContactTables
-from .result import Result
-from .scenario import Scenario
+from ..crossing import Result, RunRecord, Scenario, SolverError, States, linear_body_states, make_result, prepare
+from .contract import Engine
 
 BETA, GAMMA = 0.25, 0.5
-DEFAULT_TOLERANCE = 1e-10  # [-]: far below the paper's 1e-3, so the reference is the converged Newmark solution
-MAX_ITERATIONS = 100
 
 
-class ReferenceDivergence(RuntimeError):
-    """The staggered iteration did not converge within MAX_ITERATIONS."""
+@dataclass(frozen=True)
+class ReferenceOptions:
+    """Settings of the reference engine.
+
+    Parameters
+    ----------
+    tolerance : float
+        Largest relative change of the accelerations that ends a step's iteration, in (0, 1).
+        Default 1e-10, far below the paper's 1e-3, so the reference is the converged
+        Newmark solution.
+    max_iterations : int
+        Iterations per step before ``SolverError``.
+    """
+
+    tolerance: float = 1e-10
+    max_iterations: int = 100
+
+    def __post_init__(self) -> None:
+        tol = self.tolerance
+        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and 0 < tol < 1):
+            raise ValueError(f"ReferenceOptions.tolerance must lie in (0, 1), got {tol!r}")
+        n = self.max_iterations
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"ReferenceOptions.max_iterations must be a positive integer, got {n!r}")
 
 
-def run_reference(scenario: Scenario, tolerance: float = DEFAULT_TOLERANCE) -> Result:
-    from bridge_ffrf.deck import DeckInterpolator
+class ReferenceEngine(Engine):
+    name = "reference"
+    Options = ReferenceOptions
+    description = "the paper's iterated Newmark scheme in numpy, independent of Exudyn"
 
-    from .exudyn_engine import build_wheels, check_road, linear_vehicle_columns, make_result
+    def run(self, scenario: Scenario, options: ReferenceOptions) -> Result:
+        return _run(scenario, options)
 
-    if not 0 < tolerance < 1:
-        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
+
+def _run(scenario: Scenario, options: ReferenceOptions) -> Result:
+    tolerance, max_iterations = options.tolerance, options.max_iterations
     modal = scenario.bridge
-    h = scenario.step_size
-    deck = DeckInterpolator(modal)
-    n_steps = int(round(scenario.end_time(deck.x_range[1] - deck.x_range[0]) / h))
-    wheels, _ = build_wheels(scenario, layout="linear")
-    check_road(scenario, wheels, n_steps * h)
-    tables = ContactTables(modal, scenario.road, wheels, h, n_steps)
+    prepared = prepare(scenario, layout="linear")
+    tables, wheels, h, n_steps = prepared.tables, prepared.wheels, prepared.step_size, prepared.n_steps
     lift = scenario.tyre_lift_off
-
     # bridge: diagonal effective mass of Newmark
     om2 = modal.omega**2
     d = modal.modal_damping
@@ -79,7 +100,7 @@ def run_reference(scenario: Scenario, tolerance: float = DEFAULT_TOLERANCE) -> R
         yp = y[n] + h * dy[n] + h**2 * (0.5 - BETA) * ddy[n]
         dyp = dy[n] + h * (1 - GAMMA) * ddy[n]
         aq, ay = ddq[n].copy(), ddy[n].copy()  # Step 1: assume the accelerations at t + h
-        for it in range(MAX_ITERATIONS):  # noqa: B007 (it counts the iterations, used below)
+        for it in range(max_iterations):  # noqa: B007 (it counts the iterations, used below)
             qn, dqn = qp + BETA * h**2 * aq, dqp + GAMMA * h * aq
             yn, dyn = yp + BETA * h**2 * ay, dyp + GAMMA * h * ay
             fq, fy = tables.generalized_forces(t, qn, dqn, yn, dyn, lift)  # Step 2: wheel loads
@@ -91,33 +112,24 @@ def run_reference(scenario: Scenario, tolerance: float = DEFAULT_TOLERANCE) -> R
             if change < tolerance:
                 break
         else:
-            raise ReferenceDivergence(
-                f"reference engine: no convergence at t = {t:.6g} s (step {n + 1} of {n_steps}) after "
-                f"{MAX_ITERATIONS} iterations (last change {change:.3g}); reduce step_size"
+            raise SolverError(
+                f"reference engine: no convergence at t = {t:.6g} s (step {n + 1} of {n_steps}, step size "
+                f"{h:g} s) after {max_iterations} iterations (last change {change:.3g}); reduce step_size"
             )
         iterations += it + 1
         ddq[n + 1], ddy[n + 1] = aq, ay
         q[n + 1], dq[n + 1] = qp + BETA * h**2 * aq, dqp + GAMMA * h * aq
         y[n + 1], dy[n + 1] = yp + BETA * h**2 * ay, dyp + GAMMA * h * ay
     wall = _time.perf_counter() - wall
-    times = h * np.arange(n_steps + 1)
-    result = make_result(
-        scenario,
-        tables,
-        times,
-        q,
-        dq,
-        ddq,
-        y,
-        dy,
-        ddy,
-        linear_vehicle_columns(scenario),
-        wall,
-        "newmark (staggered, iterated)",
-        {"engine": "reference"},
+    states = States(prepared.times, q, dq, ddq, y, dy, linear_body_states(scenario, y, ddy))
+    record = RunRecord(
+        engine="reference",
+        integrator="newmark (staggered, iterated)",
+        options=dataclasses.asdict(options),
+        wall_time_s=wall,
+        extra={"iterations_per_step": iterations / max(n_steps, 1)},
     )
-    result.metadata.update({"tolerance": tolerance, "iterations_per_step": iterations / max(n_steps, 1)})
-    return result
+    return make_result(prepared, states, record)
 
 
 def _relative_change(new: np.ndarray, old: np.ndarray) -> float:

@@ -13,17 +13,12 @@ import numpy as np
 
 @dataclass(frozen=True, eq=False)
 class Result:
-    """One run's output.
+    """One run's output: time [s], named channels, their units, and what reproduces the run.
 
-    Channels are named ``"<point>.displacement"``, ``"<point>.velocity"``,
-    ``"<point>.acceleration"`` (vertical, downward positive), ``"<vehicle>.<wheel>.load"``
-    (tyre force on the road, compression positive) and ``"<bearing>.reaction"`` (vertical
-    force on the bridge, upward positive, self-weight included), ``"<bearing>.reaction_quasistatic"``
-    (the same with the vehicles' static wheel loads at their current positions and the bridge
-    at rest: subtract it for the paper's dynamic component), and per vehicle body DOF
-    ``"<vehicle>.<body>.<z|rx|ry>.displacement"`` / ``.acceleration`` (deviation from static
-    equilibrium, upward and right-handed positive). ``units`` gives each
-    channel's unit; ``metadata`` the scenario description, integrator, step, seed, versions.
+    Channel names and sign conventions are those of ``scenarios.crossing.channels`` (the same
+    for every engine); ``units`` gives each channel's unit; ``metadata`` the engine and its
+    options, the integrator, step, road (with its seed), vehicles and versions. The channel
+    arrays are read-only copies: the caller's dict and arrays are left as they were.
     """
 
     time: np.ndarray
@@ -32,15 +27,19 @@ class Result:
     metadata: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        t = np.asarray(self.time, float)
+        t = np.array(self.time, float)
         t.setflags(write=False)
         object.__setattr__(self, "time", t)
+        channels = {}
         for k, v in self.channels.items():
-            a = np.asarray(v, float)
+            a = np.array(v, float)
             if a.shape != t.shape:
                 raise ValueError(f"channel {k!r} has shape {a.shape}, time has {t.shape}")
             a.setflags(write=False)
-            self.channels[k] = a
+            channels[k] = a
+        object.__setattr__(self, "channels", channels)
+        object.__setattr__(self, "units", dict(self.units))
+        object.__setattr__(self, "metadata", dict(self.metadata))
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.channels:

@@ -1,4 +1,4 @@
-"""Tyre-road-bridge contact, independent of Exudyn (the reference engine reuses it).
+"""The tyre-road-bridge contact kernel, shared by every engine.
 
 For tyre w at bridge position (x_w(t), y_w) with x_w = x0 + s t (s = direction * speed):
 
@@ -16,41 +16,24 @@ directly. The Jacobian of these forces is exact (piecewise linear in the state).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from bridge_ffrf.deck import DeckInterpolator
 from bridge_ffrf.modal import ModalBridge
 
-from .road import Road
-
-
-@dataclass(frozen=True, eq=False)
-class Wheels:
-    """All tyres of all passes: names, tyre constants, static loads [N], kinematics, and
-    the sparse rows mapping vehicle coordinates to each tyre's axle displacement."""
-
-    names: tuple[str, ...]
-    stiffness: np.ndarray
-    damping: np.ndarray
-    static_load: np.ndarray
-    x0: np.ndarray
-    velocity: np.ndarray  # dx/dt [m/s], signed
-    y: np.ndarray
-    track: tuple[str, ...]
-    B: np.ndarray  # (n_wheels, n_vehicle_coordinates)
+from ..road import Road
+from .wheels import Wheels
 
 
 class ContactTables:
-    """Per-step tables of the contact geometry for times ``times`` (uniform step ``h``)."""
+    """Per-step tables of the contact geometry for times ``h * (0 .. n_steps)``."""
 
-    def __init__(self, modal: ModalBridge, road: Road, wheels: Wheels, h: float, n_steps: int):
+    def __init__(self, modal: ModalBridge, road: Road, wheels: Wheels, h: float, n_steps: int, deck: DeckInterpolator):
         self.modal = modal
         self.road = road
         self.wheels = wheels
         self.h = float(h)
-        self.deck = DeckInterpolator(modal)
+        self.deck = deck
         times = self.h * np.arange(n_steps + 1)
         self.times = times
         self.phi, self.dphi, self.r, self.dr, self.rows = self._geometry(times)

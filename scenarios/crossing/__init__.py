@@ -1,0 +1,34 @@
+"""The engine-neutral crossing core: what a crossing is (``Scenario``, ``VehiclePass``), the
+wheels and the shared contact kernel, ``prepare`` (deck interpolation, wheel layout and
+contact tables, built once), the one channel builder and ``Result``.
+
+Nothing here imports Exudyn or an engine; the engines (``scenarios.engines``) build on it.
+"""
+
+from .channels import RunRecord, States, body_channel_stems, expected_channels, linear_body_states, make_result
+from .contact import ContactTables
+from .errors import SolverError
+from .prepare import Prepared, prepare
+from .result import Result
+from .scenario import DEFAULT_APPROACH_TIME, DEFAULT_TAIL, Scenario, VehiclePass
+from .wheels import LAYOUTS, Wheels
+
+__all__ = [
+    "DEFAULT_APPROACH_TIME",
+    "DEFAULT_TAIL",
+    "LAYOUTS",
+    "ContactTables",
+    "Prepared",
+    "Result",
+    "RunRecord",
+    "Scenario",
+    "SolverError",
+    "States",
+    "VehiclePass",
+    "Wheels",
+    "body_channel_stems",
+    "expected_channels",
+    "linear_body_states",
+    "make_result",
+    "prepare",
+]

@@ -1,0 +1,199 @@
+"""The one channel builder: named channels with units from the states an engine returns.
+
+Channel names, units and signs (the same for every engine):
+
+- ``<point>.displacement|velocity|acceleration`` [m, m/s, m/s^2]: deck points (node names or
+  (name, x, y) probes), vertical, **downward positive**;
+- ``<vehicle>.<body>.<z|rx|ry>.displacement|acceleration`` [m or rad, m/s^2 or rad/s^2]:
+  every body DOF of every vehicle, deviation from static equilibrium, upward and
+  right-handed positive;
+- ``<vehicle>.<tyre>.load`` [N]: tyre force on the road, compression positive;
+- ``<bearing>.reaction`` [N]: vertical force on the bridge, upward positive, self-weight
+  included; ``<bearing>.reaction_quasistatic`` [N]: the same with the static wheel loads at
+  their current positions and the bridge at rest (subtract it for the dynamic component).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import platform
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy
+
+from .prepare import Prepared
+from .result import Result
+
+
+@dataclass(frozen=True, eq=False)
+class States:
+    """What an engine hands to ``make_result``.
+
+    Attributes
+    ----------
+    time : (n_t,) array
+        [s], the prepared grid.
+    q, dq, ddq : (n_t, n_modes) arrays
+        Modal coordinates and their rates.
+    y, dy : (n_t, n_vehicle_coordinates) arrays
+        Vehicle coordinates in the layout of ``prepared.wheels`` (for the wheel loads).
+    bodies : mapping "<vehicle>.<body>.<dof>" -> (displacement, acceleration)
+        Every vehicle body DOF, (n_t,) arrays each [m or rad, m/s^2 or rad/s^2].
+    """
+
+    time: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    y: np.ndarray
+    dy: np.ndarray
+    bodies: Mapping[str, tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """How an engine ran: its name, integrator label, options, versions and wall time [s]."""
+
+    engine: str
+    integrator: str
+    options: Mapping[str, Any]
+    versions: Mapping[str, str] = field(default_factory=dict)
+    wall_time_s: float = 0.0
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+
+def linear_body_states(scenario, y: np.ndarray, ddy: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Body DOF histories from vehicle coordinates in the ``"linear"`` layout."""
+    out, offset = {}, 0
+    for p in scenario.passes:
+        coords = p.vehicle.model().coordinates
+        for i, (body, dof) in enumerate(coords):
+            out[f"{p.name}.{body}.{dof}"] = (y[:, offset + i], ddy[:, offset + i])
+        offset += len(coords)
+    return out
+
+
+def body_channel_stems(scenario) -> list[str]:
+    """``"<vehicle>.<body>.<dof>"`` of every vehicle body DOF, the keys ``States.bodies`` must have."""
+    return [f"{p.name}.{b}.{d}" for p in scenario.passes for b, d in p.vehicle.model().coordinates]
+
+
+def expected_channels(scenario) -> dict[str, str]:
+    """Every channel a run of ``scenario`` gives, with its unit, known before running."""
+    modal = scenario.bridge
+    out = {}
+    for o in scenario.observe:
+        if isinstance(o, str) and o in modal.bearing_names:
+            continue
+        name = o if isinstance(o, str) else o[0]
+        out.update({f"{name}.displacement": "m", f"{name}.velocity": "m/s", f"{name}.acceleration": "m/s^2"})
+    for stem in body_channel_stems(scenario):
+        unit = "m" if stem.endswith(".z") else "rad"
+        out.update({f"{stem}.displacement": unit, f"{stem}.acceleration": f"{unit}/s^2"})
+    for p in scenario.passes:
+        out.update({f"{p.name}.{t.name}.load": "N" for t in p.vehicle.model().tyres})
+    for b in modal.bearing_names:
+        out.update({f"{b}.reaction": "N", f"{b}.reaction_quasistatic": "N"})
+    return out
+
+
+def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result:
+    """Named channels (see the module docstring) and metadata from an engine's states."""
+    scenario = prepared.scenario
+    modal = scenario.bridge
+    tables = prepared.tables
+    q, dq, ddq = states.q, states.dq, states.ddq
+    expected = body_channel_stems(scenario)
+    if sorted(states.bodies) != sorted(expected):
+        raise RuntimeError(
+            f"engine {record.engine!r} returned body states {sorted(states.bodies)}, expected {expected}"
+        )
+    channels, units = {}, {}
+    for o in scenario.observe:
+        if isinstance(o, str) and o in modal.bearing_names:
+            continue
+        if isinstance(o, str):
+            phi = modal.mode_shapes[modal.node_index(o), 2, :][None, :]
+            name = o
+        else:
+            name, x, yy = o
+            phi, _ = prepared.deck.rows(np.array([x]), np.array([yy])).modal(modal.mode_shapes)
+        for quantity, series, unit in (
+            ("displacement", q, "m"),
+            ("velocity", dq, "m/s"),
+            ("acceleration", ddq, "m/s^2"),
+        ):
+            channels[f"{name}.{quantity}"] = -(series @ phi[0])  # downward positive
+            units[f"{name}.{quantity}"] = unit
+    for stem in expected:  # vehicle DOFs: upward / right-handed positive
+        unit = "m" if stem.endswith(".z") else "rad"
+        disp, acc = states.bodies[stem]
+        channels[f"{stem}.displacement"], units[f"{stem}.displacement"] = disp, unit
+        channels[f"{stem}.acceleration"], units[f"{stem}.acceleration"] = acc, f"{unit}/s^2"
+    loads = tables.loads_history(q, dq, states.y, states.dy, scenario.tyre_lift_off)
+    for j, wname in enumerate(tables.wheels.names):
+        channels[f"{wname}.load"] = loads[:, j]
+        units[f"{wname}.load"] = "N"
+    _add_reactions(modal, tables, q, loads, channels, units)
+    if units != expected_channels(scenario):  # the promise every engine keeps (and metrics rely on)
+        raise RuntimeError(
+            f"channels differ from expected_channels: {sorted(set(units) ^ set(expected_channels(scenario)))}"
+        )
+    meta = {
+        "engine": record.engine,
+        "integrator": record.integrator,
+        "engine_options": dict(record.options),
+        "step_size": scenario.step_size,
+        "n_steps": len(states.time) - 1,
+        "bridge": {"name": modal.name, "n_modes": modal.n_modes, **modal.metadata},
+        "road": scenario.road.description,
+        "passes": [describe_pass(p, scenario) for p in scenario.passes],
+        "tyre_lift_off": scenario.tyre_lift_off,
+        "labels": dict(scenario.metadata),
+        "wall_time_s": record.wall_time_s,
+        "versions": {
+            **record.versions,
+            "numpy": np.__version__,
+            "scipy": scipy.__version__,
+            "python": platform.python_version(),
+        },
+        **record.extra,
+    }
+    return Result(states.time, channels, units, meta)
+
+
+def _add_reactions(modal, tables, q, loads, channels, units) -> None:
+    """Total and quasi-static vertical reactions of every bearing [N]."""
+    direct_nodes = np.unique(modal.reaction_direct_node[modal.reaction_direct_node >= 0])
+    nodal = tables.nodal_vertical_forces(loads, direct_nodes) if len(direct_nodes) else None
+    # quasi-static state: the static wheel loads at each instant, the bridge at rest under them
+    static_loads = np.broadcast_to(tables.wheels.static_load, loads.shape)
+    q_static = -np.einsum("twm,tw->tm", tables.phi, static_loads) / modal.omega**2
+    nodal_static = tables.nodal_vertical_forces(static_loads, direct_nodes) if len(direct_nodes) else None
+    for b, bname in enumerate(modal.bearing_names):
+        r = modal.reaction_static[b, 2] + q @ modal.reaction_modal[b, 2, :]
+        rs = modal.reaction_static[b, 2] + q_static @ modal.reaction_modal[b, 2, :]
+        d = modal.reaction_direct_node[b, 2]
+        if d >= 0:
+            col = int(np.searchsorted(direct_nodes, d))
+            r = r - nodal[:, col]
+            rs = rs - nodal_static[:, col]
+        channels[f"{bname}.reaction"] = r
+        channels[f"{bname}.reaction_quasistatic"] = rs
+        units[f"{bname}.reaction"] = units[f"{bname}.reaction_quasistatic"] = "N"
+
+
+def describe_pass(p, scenario) -> dict:
+    """A vehicle pass as plain data (for metadata and manifests)."""
+    return {
+        "name": p.name,
+        "vehicle": type(p.vehicle).__name__,
+        "parameters": dataclasses.asdict(p.vehicle),
+        "speed": p.speed,
+        "lateral_position": p.lateral_position,
+        "start_position": scenario.start_position(p),
+        "direction": p.direction,
+    }

@@ -1,0 +1,132 @@
+"""The tyres of all vehicle passes, laid out for the contact kernel.
+
+An engine chooses how the vehicles' coordinates are laid out in its state vector:
+
+- ``"linear"``: each vehicle's generalized coordinates (``VehicleModel.coordinates``),
+  pass after pass (the reference engine's linear vehicle equations);
+- ``"tyre-nodes"``: the 6 rigid-body node coordinates (x, y, z, rx, ry, rz) of each body that
+  carries tyres (``VehicleModel.tyre_bodies``), pass after pass (the Exudyn engine, whose
+  coupling object acts on those nodes).
+
+Either way ``Wheels.B`` maps the vehicle coordinates to each tyre's axle displacement.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+LAYOUTS = ("linear", "tyre-nodes")
+
+
+@dataclass(frozen=True, eq=False)
+class Wheels:
+    """All tyres of all passes: names, tyre constants, static loads [N], kinematics, and
+    the rows mapping vehicle coordinates to each tyre's axle displacement.
+
+    Attributes
+    ----------
+    names : tuple of str
+        ``"<pass>.<tyre>"``, the stem of each wheel's channels.
+    stiffness, damping : (n_wheels,) arrays
+        Tyre constants [N/m], [N s/m].
+    static_load : (n_wheels,) array
+        Static wheel load on rigid ground [N], compression positive.
+    x0, velocity, y : (n_wheels,) arrays
+        Position along the bridge at t = 0 [m], signed speed dx/dt [m/s], lateral position [m].
+    track : tuple of str
+        Road track (``"left"``/``"right"``) each tyre reads.
+    B : (n_wheels, n_vehicle_coordinates) array
+        Axle displacement (up) per vehicle coordinate, in the chosen layout.
+    coupling : tuple of (pass name, tuple of body names)
+        Per pass, the bodies whose coordinates enter B (``"tyre-nodes"`` layout).
+    """
+
+    names: tuple[str, ...]
+    stiffness: np.ndarray
+    damping: np.ndarray
+    static_load: np.ndarray
+    x0: np.ndarray
+    velocity: np.ndarray
+    y: np.ndarray
+    track: tuple[str, ...]
+    B: np.ndarray
+    coupling: tuple[tuple[str, tuple[str, ...]], ...]
+    layout: str
+
+
+def build_wheels(scenario, deck, layout: str) -> Wheels:
+    """The wheels of every pass of ``scenario`` on the deck ``deck`` (a ``DeckInterpolator``).
+
+    Raises ``ValueError`` naming the pass and tyre if a tyre is off the deck.
+    """
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown vehicle coordinate layout {layout!r}; valid: {LAYOUTS}")
+    names, k, c, W, x0, vel, ys, track = [], [], [], [], [], [], [], []
+    row_entries = []
+    offset = 0
+    coupling = []
+    lo, hi = deck.y_range
+    for p in scenario.passes:
+        model = p.vehicle.model()
+        tyre_bodies = model.tyre_bodies
+        coupling.append((p.name, tyre_bodies))
+        loads = model.static_tyre_loads()
+        if layout == "linear":
+            rows = (
+                [[(i, v) for i, v in enumerate(r) if v != 0.0] for r in model.tyre_rows()]
+                if model.bodies
+                else [[] for _ in model.tyres]
+            )
+            width = len(model.coordinates)
+        else:
+            rows = model.tyre_node_rows(tyre_bodies) if tyre_bodies else [[] for _ in model.tyres]
+            width = 6 * len(tyre_bodies)
+        x_start = scenario.start_position(p)
+        for t, load, row in zip(model.tyres, loads, rows, strict=True):
+            y = p.lateral_position + p.direction * t.y
+            if not lo - 1e-9 <= y <= hi + 1e-9:
+                raise ValueError(
+                    f"VehiclePass {p.name!r}: tyre {t.name} at y = {y:.3f} m is off the deck "
+                    f"(deck spans y = {lo:g} .. {hi:g} m); check lateral_position and the vehicle's width"
+                )
+            names.append(f"{p.name}.{t.name}")
+            k.append(t.stiffness)
+            c.append(t.damping)
+            W.append(load)
+            x0.append(x_start + p.direction * t.x)
+            vel.append(p.direction * p.speed)
+            ys.append(y)
+            track.append("right" if t.y < 0 else "left")
+            row_entries.append([(offset + i, v) for i, v in row])
+        offset += width
+    B = np.zeros((len(names), offset))
+    for w, entries in enumerate(row_entries):
+        for i, v in entries:
+            B[w, i] += v
+    return Wheels(
+        tuple(names),
+        np.array(k),
+        np.array(c),
+        np.array(W),
+        np.array(x0),
+        np.array(vel),
+        np.array(ys),
+        tuple(track),
+        B,
+        tuple(coupling),
+        layout,
+    )
+
+
+def check_road(road, wheels: Wheels, end_time: float) -> None:
+    """Every tyre stays on the road profile for the whole run, or ``ValueError`` naming it."""
+    lo, hi = road.x_range
+    x_last = wheels.x0 + wheels.velocity * end_time
+    for name, a, b in zip(wheels.names, wheels.x0, x_last, strict=True):
+        if min(a, b) < lo or max(a, b) > hi:
+            raise ValueError(
+                f"tyre {name} travels over x = {min(a, b):.2f} .. {max(a, b):.2f} m but the road profile covers "
+                f"{lo:g} .. {hi:g} m; lengthen the road (Road.paper(start=..., length=...)) or shorten the run"
+            )

@@ -1,0 +1,56 @@
+"""Engines behind one contract (``contract``): ``run(scenario, engine=..., options=...)``.
+
+- ``"exudyn"`` (default, the product): ``ExudynOptions(integrator, bridge_form, newton_tolerance)``;
+- ``"reference"``: the paper's iterated Newmark in numpy, ``ReferenceOptions(tolerance, max_iterations)``.
+"""
+
+from __future__ import annotations
+
+from ..crossing import Result, Scenario
+from .contract import Engine
+from .exudyn_engine import ExudynEngine, ExudynOptions
+from .integrators import INTEGRATORS, Integrator, generalized_alpha, get_integrator
+from .reference import ReferenceEngine, ReferenceOptions
+
+#: Engines by name; every entry follows the rules of ``scenarios.engines.contract``.
+ENGINES: dict[str, Engine] = {e.name: e for e in (ExudynEngine(), ReferenceEngine())}
+
+
+def get_engine(name: str) -> Engine:
+    if not isinstance(name, str) or name not in ENGINES:
+        raise ValueError(f"unknown engine {name!r}; valid: {sorted(ENGINES)}")
+    return ENGINES[name]
+
+
+def run(scenario: Scenario, engine: str = "exudyn", options=None) -> Result:
+    """Simulate ``scenario``; returns its ``Result``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    engine : str
+        A key of ``ENGINES``: ``"exudyn"`` (default) or ``"reference"``.
+    options : ExudynOptions or ReferenceOptions, optional
+        The chosen engine's own options (default: its defaults). Options of another engine
+        raise ``TypeError``.
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"run: scenario must be a scenarios.Scenario, got {type(scenario).__name__}")
+    e = get_engine(engine)
+    return e.run(scenario, e.resolve_options(options))
+
+
+__all__ = [
+    "ENGINES",
+    "INTEGRATORS",
+    "Engine",
+    "ExudynEngine",
+    "ExudynOptions",
+    "Integrator",
+    "ReferenceEngine",
+    "ReferenceOptions",
+    "generalized_alpha",
+    "get_engine",
+    "get_integrator",
+    "run",
+]

@@ -1,0 +1,173 @@
+"""The Exudyn engine: the modal bridge as an FFRF body, the vehicles as rigid bodies, springs
+and dampers, and the shared contact kernel as the user function of a coupling object.
+
+The only module of ``scenarios`` that imports Exudyn.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from bridge_ffrf.exudyn_body import FORMS, add_modal_bridge
+from vehicles.model import NODE_COORDINATE
+
+from ..crossing import Result, RunRecord, Scenario, SolverError, States, make_result, prepare
+from .contract import Engine
+from .integrators import Integrator, get_integrator
+
+_EXUDYN_WORLD_SPACING = 50.0  # [m] between vehicles' frames in Exudyn's world (cosmetic)
+
+
+@dataclass(frozen=True)
+class ExudynOptions:
+    """Settings of the Exudyn engine.
+
+    Parameters
+    ----------
+    integrator : str or Integrator
+        Registry name (``scenarios.engines.INTEGRATORS``), default ``"newmark"``.
+    bridge_form : str
+        How the modal bridge enters Exudyn (``bridge_ffrf.exudyn_body``): ``"ffrf-modal"``
+        (default: the FFRF body carries the mode basis, the modal equations sit in a generic
+        ODE2 object), ``"ffrf-full"`` (the full floating-frame formulation) or ``"modal"``
+        (the modal equations alone).
+    newton_tolerance : float
+        Relative tolerance of the Newton iteration, in (0, 1). 1e-6 (default) changed Node11's
+        acceleration of the paper crossing by 1.3e-6 of its peak against 1e-10.
+    """
+
+    integrator: str | Integrator = "newmark"
+    bridge_form: str = "ffrf-modal"
+    newton_tolerance: float = 1e-6
+
+    def __post_init__(self) -> None:
+        get_integrator(self.integrator)
+        tol = self.newton_tolerance
+        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and 0 < tol < 1):
+            raise ValueError(f"ExudynOptions.newton_tolerance must lie in (0, 1), got {tol!r}")
+        if self.bridge_form not in FORMS:
+            raise ValueError(f"ExudynOptions.bridge_form must be one of {FORMS}, got {self.bridge_form!r}")
+
+
+class ExudynEngine(Engine):
+    name = "exudyn"
+    Options = ExudynOptions
+    description = "Exudyn 1.13: FFRF modal bridge, rigid-body vehicles, contact user function (the product)"
+
+    def run(self, scenario: Scenario, options: ExudynOptions) -> Result:
+        import exudyn as exu
+        from exudyn.itemInterface import ObjectGenericODE2, SensorNode
+
+        from vehicles.exudyn_build import add_vehicle
+
+        modal = scenario.bridge
+        integ = get_integrator(options.integrator)
+        prepared = prepare(scenario, layout="tyre-nodes")
+        tables, h, n_steps = prepared.tables, prepared.step_size, prepared.n_steps
+
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        bridge = add_modal_bridge(mbs, modal, options.bridge_form)
+        coupling_nodes = [bridge.modal_node]
+        body_nodes: list[tuple[str, str, int, bool]] = []  # (pass, body, node, carries tyres)
+        for p_index, (p, (_, tyre_bodies)) in enumerate(zip(scenario.passes, prepared.wheels.coupling, strict=True)):
+            model = p.vehicle.model()
+            if not model.bodies:
+                continue
+            handle = add_vehicle(mbs, model, p.name, origin=(-_EXUDYN_WORLD_SPACING * (p_index + 1), 0.0))
+            coupling_nodes += [handle.body_nodes[b] for b in tyre_bodies]
+            body_nodes += [(p.name, b.name, handle.body_nodes[b.name], b.name in tyre_bodies) for b in model.bodies]
+        m = modal.n_modes
+        lift = scenario.tyre_lift_off
+
+        def force(mbs_, t, item, qc, qc_t):
+            qc = np.asarray(qc)
+            qc_t = np.asarray(qc_t)
+            fq, fy = tables.generalized_forces(t, qc[:m], qc_t[:m], qc[m:], qc_t[m:], lift)
+            return np.concatenate([fq, fy])
+
+        def jacobian(mbs_, t, item, qc, qc_t, f_q, f_dq):
+            qc = np.asarray(qc)
+            qc_t = np.asarray(qc_t)
+            return tables.jacobian(t, qc[:m], qc_t[:m], qc[m:], qc_t[m:], lift, f_q, f_dq)
+
+        # an empty sparse mass matrix: the coupling adds forces only (a dense zero matrix costs every step)
+        mbs.AddObject(
+            ObjectGenericODE2(
+                nodeNumbers=coupling_nodes,
+                massMatrix=exu.MatrixContainer(),
+                forceUserFunction=force,
+                jacobianUserFunction=jacobian,
+            )
+        )
+        ovt = exu.OutputVariableType
+        kinds = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
+        sensors = {
+            key: mbs.AddSensor(SensorNode(nodeNumber=bridge.modal_node, outputVariableType=v, storeInternal=True))
+            for key, v in zip(("q", "dq", "ddq"), kinds, strict=True)
+        }
+        vsensors = [
+            tuple(mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=v, storeInternal=True)) for v in kinds)
+            for _, _, node, _ in body_nodes
+        ]
+        mbs.Assemble()
+        settings = _settings(exu, integ, options, n_steps, h)
+        wall = _time.perf_counter()
+        cause = ""
+        try:
+            ok = mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, integ.solver))
+        except Exception as err:  # Exudyn raises on Newton failure and on refused models
+            ok, cause = False, f": {err}"
+        wall = _time.perf_counter() - wall
+        data = {k: mbs.GetSensorStoredData(v) for k, v in sensors.items()}
+        t = data["q"][:, 0]
+        finite = np.all(np.isfinite(data["q"]), axis=1)
+        if not ok or len(t) < n_steps + 1 or not finite.all():
+            good = t[finite] if len(t) else np.zeros(1)
+            t_fail = float(good[-1]) + h if len(good) else 0.0
+            raise SolverError(
+                f"{integ.name}: time integration failed at t = {t_fail:.6g} s (step {int(round(t_fail / h))} of "
+                f"{n_steps}, step size {h:g} s){cause}; try a smaller step_size or another integrator"
+            )
+        q, dq, ddq = (data[k][: n_steps + 1, 1:] for k in ("q", "dq", "ddq"))
+        series = [[mbs.GetSensorStoredData(k)[: n_steps + 1, 1:] for k in triple] for triple in vsensors]
+        coupled = [s for s, (_, _, _, tyres) in zip(series, body_nodes, strict=True) if tyres]
+        y, dy = (np.hstack([s[i] for s in coupled]) if coupled else np.zeros((n_steps + 1, 0)) for i in range(2))
+        bodies = {}
+        for (pname, body, _, _), (disp, _, acc) in zip(body_nodes, series, strict=True):
+            p = next(p for p in scenario.passes if p.name == pname)
+            for dof in next(b for b in p.vehicle.model().bodies if b.name == body).dofs:
+                bodies[f"{pname}.{body}.{dof}"] = (disp[:, NODE_COORDINATE[dof]], acc[:, NODE_COORDINATE[dof]])
+        states = States(t[: n_steps + 1], q, dq, ddq, y, dy, bodies)
+        record = RunRecord(
+            engine=self.name,
+            integrator=integ.name,
+            options={**dataclasses.asdict(options), "integrator": integ.name},
+            versions={"exudyn": exu.__version__},
+            wall_time_s=wall,
+        )
+        return make_result(prepared, states, record)
+
+
+def _settings(exu, integ: Integrator, options: ExudynOptions, n_steps: int, h: float):
+    s = exu.SimulationSettings()
+    s.timeIntegration.numberOfSteps = n_steps
+    s.timeIntegration.endTime = n_steps * h
+    s.solution.file.write = False  # Exudyn writes solution/ into the cwd otherwise
+    s.solution.sensors.writePeriod = h * 0.5  # every step
+    s.solution.file.writeInitialValues = True
+    s.timeIntegration.verboseMode = 0
+    s.show.computationTime = False
+    s.show.statistics = False
+    s.timeIntegration.adaptiveStep = False  # fixed steps: the contact tables live on this grid
+    s.timeIntegration.newton.useModifiedNewton = True
+    s.timeIntegration.newton.relativeTolerance = options.newton_tolerance
+    s.timeIntegration.newton.absoluteTolerance = 1e-10
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    integ.configure(s)
+    return s

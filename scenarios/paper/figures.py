@@ -1,0 +1,105 @@
+"""The study's figures, the analogues of the paper's Figs. 5-13."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from bridge_ffrf.mode_plots import plot_mode
+from bridge_ffrf.modes import figure5_modes
+from postproc import plots
+
+from ..road import Road
+from ..road.plots import plot_road_psd
+from .cases import BEARINGS, CASES, modal_bridge
+from .metrics import FIGURE_WHEEL
+
+
+def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path]:
+    paths = []
+
+    def save(fig, name):
+        fig.tight_layout()
+        p = out / name
+        fig.savefig(p, dpi=100)
+        plt.close(fig)
+        paths.append(p)
+
+    modal = modal_bridge("ELASTO-WO-B", settings)
+    modes = figure5_modes(modal)
+    fig, axes = plt.subplots(len(modes), 1, figsize=(9, 2.2 * len(modes)), squeeze=False)
+    for ax, k in zip(axes[:, 0], modes, strict=True):
+        plot_mode(modal, k, ax=ax)
+    fig.suptitle("Fig. 5: mode shapes, ELASTO-WO")
+    save(fig, "fig05_modes.png")
+
+    ax = plot_road_psd(Road.paper(seed=settings.seed))
+    ax.set_title(f"Fig. 6: roughness PSD, seed {settings.seed}")
+    save(ax.figure, "fig06_roughness_psd.png")
+
+    s = series["ELASTO-WO-B"]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 5.5))
+    for row, node in enumerate(("V1", "V2")):
+        plots.plot_history_and_spectrum(s["time"], s[f"{node}.acceleration"], ax=axes[row], label=f"{node} acc.")
+    fig.suptitle("Fig. 7: accelerations at V1 / V2 and their spectra, ELASTO-WO-B")
+    save(fig, "fig07_V1_V2.png")
+
+    for fig_no, bearing in ((8, "PIN"), (9, "ELASTO")):
+        chosen = [f"{bearing}-WO-B", f"{bearing}-WR-B", f"{bearing}-WO-NB"]
+        fig, axes = plt.subplots(3, 3, figsize=(13, 7.5), sharex=True)
+        for col, case in enumerate(chosen):
+            s = series[case]
+            axes[0, col].plot(s["time"], np.array(s[FIGURE_WHEEL]) / 1e3, lw=0.7)
+            axes[0, col].set_title(case)
+            axes[1, col].plot(s["time"], s["Node11.acceleration"], lw=0.6)
+            axes[2, col].plot(s["time"], s["Node74.acceleration"], lw=0.6)
+        for row, label in enumerate(
+            ("tandem front-left wheel load [kN]", "Node11 acc. [m/s$^2$]", "Node74 acc. [m/s$^2$]")
+        ):
+            axes[row, 0].set_ylabel(label)
+        for ax in axes[2]:
+            ax.set_xlabel("time [s]")
+        fig.suptitle(f"Fig. {fig_no}: wheel load and deck accelerations, {bearing}")
+        save(fig, f"fig{fig_no:02d}_{bearing.lower()}_histories.png")
+
+    fig, axes = plt.subplots(2, 2, figsize=(13, 7))
+    for row, bearing in enumerate(BEARINGS):
+        for col, node in enumerate(("Node11", "Node74")):
+            cases = [c for c in CASES if c.startswith(bearing)]
+            plots.plot_band_levels(
+                summary[cases[0]]["band_centres"],
+                {c: summary[c]["band_levels"][node] for c in cases},
+                ax=axes[row, col],
+            )
+            axes[row, col].set_title(f"{bearing}, {node}")
+    fig.suptitle("Fig. 10: 1/3-octave vibration levels (JIS C 1510 vertical)")
+    save(fig, "fig10_band_levels.png")
+
+    def per_bearing(draw, title, name, figsize=(13, 4)):
+        """One panel per bearing type; ``draw(cases, ax)`` fills it."""
+        fig, axes = plt.subplots(1, 2, figsize=figsize, sharey=True)
+        for ax, bearing in zip(axes, BEARINGS, strict=True):
+            draw([c for c in CASES if c.startswith(bearing)], ax)
+            ax.set_title(bearing)
+        fig.suptitle(title)
+        save(fig, name)
+
+    per_bearing(
+        lambda cs, ax: plots.plot_ovl_along(summary[cs[0]]["x_along"], {c: summary[c]["ovl_along"] for c in cs}, ax=ax),
+        "Fig. 11: overall vibration level along the centreline",
+        "fig11_ovl_along_span.png",
+    )
+    per_bearing(
+        lambda cs, ax: plots.plot_reaction(series[cs[0]]["time"], {c: series[c]["A1_G1.dynamic"] for c in cs}, ax=ax),
+        "Fig. 12: dynamic component of the reaction at A1, girder G1",
+        "fig12_reaction_A1_G1.png",
+    )
+    per_bearing(
+        lambda cs, ax: plots.plot_rms_bars({c: summary[c]["rms_dyn_A1_G1"] for c in cs}, ax=ax),
+        "Fig. 13: RMS of the dynamic reaction at A1, girder G1",
+        "fig13_rms_reactions.png",
+        figsize=(11, 3.8),
+    )
+    return paths

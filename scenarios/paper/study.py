@@ -1,0 +1,130 @@
+"""The paper's study end to end: every case (x samples) in parallel, then tables, figures and
+the comparison with the paper's numbers and conclusions.
+
+``vbi paper [--out DIR] [--samples N]`` or ``python -m scenarios.paper``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from ..engines import run
+from .cases import BEARINGS, CASES, SECTIONS, StudySettings, modal_bridge, scenario
+from .metrics import FIGURE_WHEEL, case_metrics
+from .tables import SCALARS, write_comparison, write_summary
+
+#: Histories kept (every second sample) for the figures.
+SERIES = (FIGURE_WHEEL, "Node11.acceleration", "Node74.acceleration", "V1.acceleration", "V2.acceleration")
+
+
+def _run_one(case: str, settings: StudySettings, seed: int, results_dir: str | None) -> tuple[str, int, dict, dict]:
+    sc = scenario(case, settings, seed)
+    r = run(sc)
+    if results_dir:
+        r.save(Path(results_dir) / f"{case}_seed{seed}.npz")
+    m = case_metrics(r, sc.bridge)
+    keep = {k: r[k][::2].tolist() for k in SERIES}
+    keep["A1_G1.dynamic"] = (r["A1_G1.reaction"] - r["A1_G1.reaction_quasistatic"])[::2].tolist()
+    keep["time"] = r.time[::2].tolist()
+    keep["fs"] = r.sampling_rate
+    return case, seed, m, keep
+
+
+def run_study(
+    out: Path,
+    settings: StudySettings | None = None,
+    save_results: bool = True,
+    progress: Callable[[str], None] = print,
+) -> dict:
+    """Run every case (x samples) on ``settings.workers`` processes; write tables, figures,
+    comparison; return the aggregated metrics by case."""
+    from .figures import write_figures
+
+    settings = StudySettings() if settings is None else settings
+    out.mkdir(parents=True, exist_ok=True)
+    results_dir = out / "results"
+    if save_results:
+        results_dir.mkdir(exist_ok=True)
+    t0 = time.perf_counter()
+    for bearing in BEARINGS:  # reduce the four bridges once (cached on disk for the workers)
+        for section in SECTIONS:
+            modal_bridge(f"{bearing}-{section}", settings)
+    progress(
+        f"bridges ready ({time.perf_counter() - t0:.1f} s); running {len(CASES) * settings.samples} crossings "
+        f"on {settings.workers} workers"
+    )
+    jobs = [(c, settings.seed + k) for k in range(settings.samples) for c in CASES]
+    per_case: dict[str, list[dict]] = {c: [] for c in CASES}
+    series: dict[str, dict] = {}
+    with ProcessPoolExecutor(max_workers=settings.workers) as pool:
+        futures = [pool.submit(_run_one, c, settings, s, str(results_dir) if save_results else None) for c, s in jobs]
+        for i, fut in enumerate(as_completed(futures), 1):
+            case, seed, m, keep = fut.result()
+            per_case[case].append(m)
+            if seed == settings.seed:
+                series[case] = keep
+            progress(
+                f"[{i}/{len(jobs)}] {case} seed {seed}: OVL Node11 {m['ovl_Node11']:.1f} dB, "
+                f"RMS dyn A1_G1 {m['rms_dyn_A1_G1'] / 1e3:.2f} kN ({time.perf_counter() - t0:.1f} s)"
+            )
+    summary = {c: _aggregate(per_case[c]) for c in CASES}
+    write_summary(out, summary, settings)
+    checks = write_comparison(out, summary, settings)
+    write_figures(out, summary, series, settings)
+    (out / "study.json").write_text(
+        json.dumps({"settings": asdict(settings), "summary": summary, "conclusions": checks}, indent=1)
+    )
+    progress(f"study done in {time.perf_counter() - t0:.1f} s; wrote {out}")
+    return summary
+
+
+def _aggregate(samples: list[dict]) -> dict:
+    out = {}
+    for k in SCALARS:
+        v = np.array([s[k] for s in samples])
+        out[k] = float(v.mean())
+        out[f"{k}_std"] = float(v.std(ddof=1)) if len(v) > 1 else 0.0
+    first = samples[0]
+    for k in ("ovl_along", "x_along", "band_centres", "band_levels"):
+        out[k] = first[k]
+    if len(samples) > 1:
+        out["ovl_along"] = np.mean([s["ovl_along"] for s in samples], axis=0).tolist()
+    out["samples"] = len(samples)
+    return out
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="vbi paper", description="the paper's eight-case study end to end")
+    parser.add_argument(
+        "--out", type=Path, default=Path("vbi-output") / "paper", help="output folder (default: vbi-output/paper)"
+    )
+    parser.add_argument("--samples", type=int, default=1, help="roughness samples per case (seeds seed .. seed+N-1)")
+    parser.add_argument("--seed", type=int, default=0, help="first roughness seed (default 0)")
+    parser.add_argument(
+        "--step",
+        type=float,
+        default=StudySettings.step_size,
+        help="time step [s] (default 0.001, converged: docs/convergence)",
+    )
+    parser.add_argument(
+        "--workers", type=int, default=min(2, os.cpu_count() or 1), help="parallel processes (default: up to 2 cores)"
+    )
+    parser.add_argument("--no-results", action="store_true", help="do not save every Result (.npz)")
+    args = parser.parse_args(argv)
+    try:
+        settings = StudySettings(step_size=args.step, seed=args.seed, samples=args.samples, workers=args.workers)
+        run_study(args.out, settings, save_results=not args.no_results)
+    except ValueError as err:
+        print(f"vbi paper: error: {err}", file=sys.stderr)
+        return 2
+    return 0

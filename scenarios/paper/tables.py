@@ -1,0 +1,125 @@
+"""The study's tables: ``summary.csv`` / ``summary.md`` and ``comparison.md`` (the paper says / we get)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .cases import CASES, PAPER_OVL
+from .claims import conclusions
+
+#: The summary's columns, aggregated over samples (mean and standard deviation).
+SCALARS = (
+    "peak_acc_Node11",
+    "peak_acc_Node74",
+    "peak_acc_V1",
+    "peak_acc_V2",
+    "ovl_Node11",
+    "ovl_Node74",
+    "ovl_min",
+    "ovl_max",
+    "x_ovl_max",
+    "rms_dyn_A1_G1",
+    "rms_dyn_A1_G2",
+    "rms_dyn_P1_G1",
+    "rms_dyn_A2_G1",
+    "peak_dyn_A1_G1",
+    "peak_wheel_load",
+    "wheel_load_daf",
+)
+UNITS = {
+    "peak_acc": "m/s^2",
+    "ovl": "dB",
+    "x_ovl": "m",
+    "rms_dyn": "N",
+    "peak_dyn": "N",
+    "peak_wheel": "N",
+    "wheel_load": "-",
+}
+
+
+def _unit(metric: str) -> str:
+    return next((u for p, u in UNITS.items() if metric.startswith(p)), "")
+
+
+def write_summary(out: Path, summary: dict, settings) -> None:
+    cols = list(SCALARS)
+    with open(out / "summary.csv", "w") as fh:
+        fh.write(
+            "case,"
+            + ",".join(f"{c} [{_unit(c)}]" for c in cols)
+            + ","
+            + ",".join(f"{c}_std" for c in cols)
+            + ",samples\n"
+        )
+        for case in CASES:
+            s = summary[case]
+            fh.write(
+                case
+                + ","
+                + ",".join(f"{s[c]:.6g}" for c in cols)
+                + ","
+                + ",".join(f"{s[c + '_std']:.3g}" for c in cols)
+                + f",{s['samples']}\n"
+            )
+    shown = (
+        "ovl_Node11",
+        "ovl_Node74",
+        "ovl_min",
+        "ovl_max",
+        "x_ovl_max",
+        "peak_acc_Node11",
+        "peak_acc_Node74",
+        "rms_dyn_A1_G1",
+        "peak_dyn_A1_G1",
+        "peak_wheel_load",
+    )
+    n = summary[CASES[0]]["samples"]
+    lines = [
+        f"Paper study: truck at {3.6 * settings.speed:.0f} km/h, step {settings.step_size:g} s, modes up to "
+        f"{settings.cutoff_hz} Hz, {n} roughness sample(s) from seed {settings.seed}"
+        + (" (mean, with the standard deviation in brackets)" if n > 1 else "")
+        + ".",
+        "",
+        "| case | " + " | ".join(f"{c} [{_unit(c)}]" for c in shown) + " |",
+        "|" + "---|" * (len(shown) + 1),
+    ]
+    for case in CASES:
+        s = summary[case]
+
+        def fmt(c, s=s):
+            v = s[c] / 1e3 if _unit(c) == "N" else s[c]
+            txt = f"{v:.2f}" if _unit(c) != "N" else f"{v:.2f} k"
+            return txt + (f" ({(s[c + '_std'] / 1e3 if _unit(c) == 'N' else s[c + '_std']):.2f})" if n > 1 else "")
+
+        lines.append(f"| {case} | " + " | ".join(fmt(c) for c in shown) + " |")
+    (out / "summary.md").write_text("\n".join(lines).replace("[N]", "[kN]").replace(" k |", " |") + "\n")
+
+
+def write_comparison(out: Path, summary: dict, settings) -> list[dict]:
+    lines = [
+        "# The paper says / we get",
+        "",
+        "## Overall vibration level along the span (Fig. 11)",
+        "",
+        "| case | paper OVL range [dB] | ours [dB] | ours at Node11 / Node74 [dB] |",
+        "|---|---|---|---|",
+    ]
+    for case in CASES:
+        lo, hi = PAPER_OVL[case]
+        s = summary[case]
+        lines.append(
+            f"| {case} | {lo}-{hi} | {s['ovl_min']:.1f}-{s['ovl_max']:.1f} | "
+            f"{s['ovl_Node11']:.1f} / {s['ovl_Node74']:.1f} |"
+        )
+    checks = conclusions(summary)
+    lines += ["", "## The paper's conclusions, checked", ""]
+    for c in checks:
+        lines += [f"- **{'reproduced' if c['reproduced'] else 'NOT reproduced'}**: {c['claim']}. {c['numbers']}."]
+    lines += [
+        "",
+        f"Settings: step {settings.step_size:g} s, modes up to {settings.cutoff_hz} Hz, "
+        f"{settings.samples} roughness sample(s) from seed {settings.seed}, truck at y = "
+        f"{settings.lateral_position} m.",
+    ]
+    (out / "comparison.md").write_text("\n".join(lines) + "\n")
+    return checks

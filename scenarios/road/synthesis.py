@@ -1,0 +1,111 @@
+"""The spectral representation of a roughness profile: sampled components and their
+synthesis on a grid (see ``scenarios.road.psd`` for the models and conventions).
+
+    r(x) = sum_k sqrt(2 G(Omega_k) dOmega_k) cos(2 pi Omega_k x + phi_k)   (Shinozuka & Deodatis 1991)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .psd import TRACKS, isotropic_coherence
+
+
+@dataclass(frozen=True)
+class Components:
+    """A sampled spectral representation: frequencies [c/m], amplitudes [m], phases [rad]
+    of the left track, and the right track as a mix of the left and an independent set."""
+
+    omega: np.ndarray
+    amplitude: np.ndarray
+    phase_left: np.ndarray
+    omega_independent: np.ndarray  # own jittered frequencies: equal-frequency sinusoids
+    amplitude_independent: np.ndarray  # would stay coherent whatever their phases
+    phase_independent: np.ndarray
+    right_coherent_weight: np.ndarray  # gamma_k: right = gamma*left + sqrt(1-gamma^2)*indep
+
+
+def sample_components(
+    spectrum,
+    band: tuple[float, float],
+    n_components: int,
+    rng: np.random.Generator,
+    tracks: str,
+    track_width: float,
+    sided: str = "one",
+    tyre_patch: float | None = None,
+) -> Components:
+    """Draw the random frequencies and phases of a profile (see the module docstring)."""
+    lo, hi = band
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise ValueError(f"band must satisfy 0 < low < high, got {band!r}")
+    if int(n_components) != n_components or n_components < 1:
+        raise ValueError(f"n_components must be a positive integer, got {n_components!r}")
+    if sided not in ("one", "two"):
+        raise ValueError(f"sided must be 'one' or 'two', got {sided!r}")
+    if tracks not in TRACKS:
+        raise ValueError(f"unknown tracks option {tracks!r}; valid: {TRACKS}")
+    if tyre_patch is not None and not tyre_patch > 0:
+        raise ValueError(f"tyre_patch must be a positive length [m] or None, got {tyre_patch!r}")
+    edges = np.geomspace(lo, hi, int(n_components) + 1)
+    width = np.diff(edges)
+    scale = 2.0 if sided == "two" else 1.0
+
+    def draw() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        omega = edges[:-1] + rng.random(len(width)) * width
+        amplitude = np.sqrt(2.0 * scale * spectrum(omega) * width)
+        if tyre_patch is not None:  # moving average over the contact length: sinc in frequency
+            amplitude = amplitude * np.sinc(omega * tyre_patch)
+        return omega, amplitude, rng.uniform(0.0, 2 * np.pi, len(omega))
+
+    omega, amplitude, phase_left = draw()
+    omega_other, amplitude_other, phase_other = draw()
+    if tracks == "identical":
+        gamma = np.ones_like(omega)
+    elif tracks == "independent":
+        gamma = np.zeros_like(omega)
+    else:
+        if not track_width > 0:
+            raise ValueError(f"track_width must be positive for isotropic tracks, got {track_width!r}")
+        gamma = isotropic_coherence(omega, track_width)
+    return Components(omega, amplitude, phase_left, omega_other, amplitude_other, phase_other, gamma)
+
+
+def synthesize_grid(
+    components: Components, x0: float, dx: float, n: int, track: str, block: int = 256
+) -> tuple[np.ndarray, np.ndarray]:
+    """Elevation [m] and slope [-] of one track at x = x0 + j dx, j = 0..n-1.
+
+    Angle addition makes this one matrix product: with theta_b the phase at the start of
+    block b, cos(theta_b + k j dx) = cos(theta_b) cos(k j dx) - sin(theta_b) sin(k j dx),
+    and the (block x components) tables of cos(k j dx), sin(k j dx) are shared by all blocks.
+    """
+    c = components
+    if track == "left":
+        parts = [(c.omega, c.amplitude, c.phase_left)]
+    else:
+        g = c.right_coherent_weight
+        parts = [
+            (c.omega, c.amplitude * g, c.phase_left),
+            (c.omega_independent, c.amplitude_independent * np.sqrt(1 - g**2), c.phase_independent),
+        ]
+    n_blocks = -(-n // block)
+    starts = x0 + dx * block * np.arange(n_blocks)
+    local = dx * np.arange(block)
+    z = np.zeros((block, n_blocks))
+    dz = np.zeros((block, n_blocks))
+    for omega, amp, phase in parts:
+        keep = amp != 0
+        if not keep.any():
+            continue
+        k, amp, phase = 2 * np.pi * omega[keep], amp[keep], phase[keep]
+        C = np.cos(np.outer(local, k))
+        S = np.sin(np.outer(local, k))
+        theta = np.outer(k, starts) + phase[:, None]  # (components, blocks)
+        ac, as_ = amp[:, None] * np.cos(theta), amp[:, None] * np.sin(theta)
+        z += C @ ac - S @ as_
+        dz -= S @ (ac * k[:, None]) + C @ (as_ * k[:, None])
+    return z.T.ravel()[:n], dz.T.ravel()[:n]

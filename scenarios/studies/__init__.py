@@ -1,0 +1,24 @@
+"""Studies over scenarios: the metric registry (``metrics``), the integrator report, the
+convergence study and their plots. Nothing here knows a particular bridge."""
+
+from .convergence import converged_choice, convergence_markdown, convergence_study
+from .integrator_report import Row, integrator_report, report_csv, report_markdown
+from .metrics import KINDS, MetricKind, check_metric, evaluate, is_level, metric_errors, parse_metric, unit
+
+__all__ = [
+    "KINDS",
+    "MetricKind",
+    "Row",
+    "check_metric",
+    "converged_choice",
+    "convergence_markdown",
+    "convergence_study",
+    "evaluate",
+    "integrator_report",
+    "is_level",
+    "metric_errors",
+    "parse_metric",
+    "report_csv",
+    "report_markdown",
+    "unit",
+]

@@ -1,0 +1,107 @@
+"""The integrator report: every integrator over a ladder of steps against a converged solution
+of the reference engine, with errors of named metrics and wall times."""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..crossing import Scenario, SolverError
+from ..engines import ExudynOptions, get_integrator, run
+from .metrics import check_metric, evaluate, is_level, metric_errors
+
+
+@dataclass(frozen=True)
+class Row:
+    """One integrator at one step: status ("ok", "failed: ...", "unstable ..."), wall time [s],
+    metric values and their errors against the reference."""
+
+    label: str
+    step_size: float
+    status: str
+    wall_time_s: float
+    errors: dict[str, float]
+    values: dict[str, float]
+
+
+def _run_case(scenario: Scenario, engine: str, options, names) -> tuple[str, float, dict]:
+    t0 = _time.perf_counter()
+    try:
+        result = run(scenario, engine=engine, options=options)
+    except SolverError as err:
+        return f"failed: {str(err).splitlines()[0][:120]}", _time.perf_counter() - t0, {}
+    values = evaluate(result, names)
+    if not all(np.isfinite(v) for v in values.values()):
+        return "unstable (non-finite result)", _time.perf_counter() - t0, {}
+    return "ok", _time.perf_counter() - t0, values
+
+
+def integrator_report(
+    scenario: Scenario,
+    integrators: Sequence[str],
+    steps: Sequence[float],
+    reference_step: float,
+    metric_names: Sequence[str],
+    progress: Callable[[str], None] = print,
+) -> list[Row]:
+    """Every integrator (a name of ``scenarios.engines.INTEGRATORS``, or ``"reference"`` for the
+    reference engine itself) at every step of ``steps`` [s], against the reference engine at
+    ``reference_step`` [s], compared by ``metric_names`` (``scenarios.studies.metrics``), which
+    are checked before anything runs."""
+    if not metric_names:
+        raise ValueError("integrator_report needs at least one metric name (e.g. 'peak:<channel>')")
+    for m in metric_names:
+        check_metric(m, scenario)
+    for label in integrators:
+        if label != "reference":
+            get_integrator(label)
+    progress(f"converged solution: reference engine at {reference_step:g} s ...")
+    ref = evaluate(run(scenario.with_(step_size=reference_step), engine="reference"), metric_names)
+    rows = []
+    for label in integrators:
+        for h in steps:
+            engine, options = (
+                ("reference", None) if label == "reference" else ("exudyn", ExudynOptions(integrator=label))
+            )
+            status, wall, values = _run_case(scenario.with_(step_size=h), engine, options, metric_names)
+            errors = metric_errors(values, ref) if values else {}
+            rows.append(Row(label, h, status, wall, errors, values))
+            progress(f"  {label:<24} h = {h:<8g} {status:<10} {wall:6.2f} s")
+    return rows
+
+
+def _names(rows: list[Row]) -> list[str]:
+    return next((list(r.errors) for r in rows if r.errors), [])
+
+
+def report_markdown(rows: list[Row], command: str) -> str:
+    names = _names(rows)
+    head = (
+        "| integrator | step [s] | status | wall [s] | "
+        + " | ".join(f"{m} [{'dB' if is_level(m) else 'rel.'}]" for m in names)
+        + " |"
+    )
+    lines = [
+        f"Command: `{command}`",
+        "",
+        "Errors against the reference engine at the finest step (levels as dB differences, the rest relative).",
+        "",
+        head,
+        "|" + "---|" * (4 + len(names)),
+    ]
+    for r in rows:
+        cells = [f"{r.errors[m]:+.2e}" if r.errors else "" for m in names]
+        lines.append(f"| {r.label} | {r.step_size:g} | {r.status} | {r.wall_time_s:.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def report_csv(rows: list[Row]) -> str:
+    names = _names(rows)
+    lines = ["integrator,step_size,status,wall_time_s," + ",".join(f"err_{m}" for m in names)]
+    for r in rows:
+        errs = ",".join(f"{r.errors[m]:.6e}" if r.errors else "" for m in names)
+        lines.append(f'{r.label},{r.step_size:g},"{r.status}",{r.wall_time_s:.4f},{errs}')
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,25 @@
+"""Parameter studies at scale: a frozen sweep specification (``spec``), parameters by name
+(``parameters``), a resumable store (``store``), execution serially, on a local process pool
+or on a Dask cluster (``executors``), and aggregation (``aggregate``).
+
+``from scenarios.sweep import SweepSpec, sweep, aggregate``.
+"""
+
+from .aggregate import aggregate
+from .executors import EXECUTORS, run_case, sweep
+from .parameters import PARAMETERS, apply_parameter
+from .plots import plot_metric
+from .spec import SweepSpec
+from .store import load_records
+
+__all__ = [
+    "EXECUTORS",
+    "PARAMETERS",
+    "SweepSpec",
+    "aggregate",
+    "apply_parameter",
+    "load_records",
+    "plot_metric",
+    "run_case",
+    "sweep",
+]

@@ -1,0 +1,74 @@
+"""Sweep parameters by name: each maps (scenario, value) to a new scenario.
+
+``speed``, ``lateral_position`` (every pass), ``road_seed`` (a new sample of the same random
+road), ``step_size``, ``tail``, and ``vehicle.<field>`` (a field of every pass's vehicle).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from ..crossing import Scenario
+from ..road import Road
+
+
+def _set_passes(sc: Scenario, **changes) -> Scenario:
+    return sc.with_(passes=tuple(dataclasses.replace(p, **changes) for p in sc.passes))
+
+
+def _road_seed(sc: Scenario, value) -> Scenario:
+    d = sc.road.description
+    if d.get("generator") not in ("paper", "iso8608"):
+        raise ValueError(f"parameter 'road_seed' needs a random road (paper or iso8608), got {d.get('generator')!r}")
+    psd = {k: v for k, v in d["psd"].items() if k not in ("name", "gd0")}
+    lo, hi = sc.road.x_range
+    road = Road.random(
+        d["generator"],
+        seed=int(value),
+        start=lo,
+        length=hi - lo,
+        step=sc.road.dx,
+        band=tuple(d["band"]),
+        tracks=d["tracks"],
+        track_width=d["track_width"],
+        sided=d["sided"],
+        n_components=d["n_components"],
+        tyre_patch=d["tyre_patch"],
+        bumps=sc.road.bumps,
+        **psd,
+    )
+    return sc.with_(road=road)
+
+
+PARAMETERS = {
+    "speed": lambda sc, v: _set_passes(sc, speed=float(v)),
+    "lateral_position": lambda sc, v: _set_passes(sc, lateral_position=float(v)),
+    "road_seed": _road_seed,
+    "step_size": lambda sc, v: sc.with_(step_size=float(v)),
+    "tail": lambda sc, v: sc.with_(tail=float(v)),
+}
+INTEGER_PARAMETERS = ("road_seed",)
+
+
+def apply_parameter(sc: Scenario, name: str, value) -> Scenario:
+    """The scenario with one named parameter set (``vehicle.<field>`` sets a vehicle field)."""
+    if name.startswith("vehicle."):
+        fname = name.split(".", 1)[1]
+        return sc.with_(
+            passes=tuple(
+                dataclasses.replace(p, vehicle=dataclasses.replace(p.vehicle, **{fname: value})) for p in sc.passes
+            )
+        )
+    return PARAMETERS[name](sc, value)
+
+
+def check_parameter(base: Scenario, name: str) -> None:
+    """``ValueError`` naming the parameter if ``base`` cannot take it."""
+    if name.startswith("vehicle."):
+        fname = name.split(".", 1)[1]
+        for p in base.passes:
+            if fname not in {f.name for f in dataclasses.fields(p.vehicle)}:
+                raise ValueError(f"unknown parameter {name!r}: {type(p.vehicle).__name__} has no field {fname!r}")
+        return
+    if name not in PARAMETERS:
+        raise ValueError(f"unknown parameter {name!r}; valid: {sorted(PARAMETERS)} or 'vehicle.<field>'")
