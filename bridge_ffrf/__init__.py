@@ -3,7 +3,7 @@
 Workflow: ``paper_bridge(...)`` or ``beam_bridge(...)`` -> ``BridgeModel`` ->
 ``reduce_bridge(model, n_modes=...)`` -> ``ModalBridge``.
 
-Layers: ``model`` (the description), ``elements`` and ``sections``, ``assembly``,
+Layers: ``model`` (the description) with its ``parts`` and JSON ``model_schema``, ``elements`` and ``sections``, ``assembly``,
 ``reduction`` and ``modal``, ``deck`` (wheel-load interpolation), ``modes`` (labels),
 ``mode_plots``; the paper's bridge in ``paper_model`` with its ``assumptions``; the one
 Exudyn module, ``exudyn_body``.
@@ -11,8 +11,9 @@ Exudyn module, ``exudyn_body``.
 
 from .beam import beam_bridge
 from .modal import ModalBridge
-from .model import BeamSection, BridgeModel, Material, ShellSection, Support
+from .model import BridgeModel
 from .paper_model import paper_bridge
+from .parts import BeamSection, Material, ShellSection, Support
 from .reduction import reduce_bridge
 
 __all__ = [

@@ -17,7 +17,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .elements import beam_matrices, offset_transform, shell_matrices
-from .model import FIXED, FREE, BridgeModel
+from .model import BridgeModel
+from .parts import FIXED, FREE
 
 # Conditions on a bearing: kinds of reaction rows
 SPRING = "spring"

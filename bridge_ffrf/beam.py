@@ -10,7 +10,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .model import FIXED, FREE, BeamSection, BridgeModel, Material, Support, _positive
+from .model import BridgeModel
+from .parts import FIXED, FREE, BeamSection, Material, Support, _positive
 
 
 def beam_bridge(

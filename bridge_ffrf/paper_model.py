@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from .assumptions import GRAVITY, NAMED_POINTS, PAPER_ASSUMPTIONS, PaperBridgeAssumptions
-from .model import FIXED, FREE, BeamSection, BridgeModel, Material, ShellSection, Support
+from .model import BridgeModel
+from .parts import FIXED, FREE, BeamSection, Material, ShellSection, Support
 from .sections import SectionProperties, i_section, rectangle
 
 # Table 1 of the paper

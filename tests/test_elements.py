@@ -112,7 +112,7 @@ def test_cantilever_frequencies_converge_to_closed_form():
 
 def plate_model(n: int, a: float = 2.0, t: float = 0.02):
     """Simply supported square plate (soft support: w = 0 on the edges)."""
-    from bridge_ffrf.model import BridgeModel, Material, ShellSection
+    from bridge_ffrf import BridgeModel, Material, ShellSection
 
     g = np.linspace(0, a, n + 1)
     xyz = np.array([[x, y, 0.0] for y in g for x in g])

@@ -1,0 +1,124 @@
+"""The parts a ``BridgeModel`` is made of: materials, beam and shell sections, supports."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def _positive(owner: str, name: str, value: float) -> None:
+    if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{owner}.{name} must be a positive finite number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Material:
+    """Linear elastic isotropic material.
+
+    Parameters
+    ----------
+    E : float
+        Young's modulus [Pa].
+    nu : float
+        Poisson's ratio [-], in (-1, 0.5).
+    density : float
+        Mass density [kg/m^3]; zero for a massless (stiffness-only) material.
+    """
+
+    E: float
+    nu: float
+    density: float
+
+    def __post_init__(self) -> None:
+        _positive("Material", "E", self.E)
+        if not -1.0 < self.nu < 0.5:
+            raise ValueError(f"Material.nu must lie in (-1, 0.5), got {self.nu!r}")
+        if not (math.isfinite(self.density) and self.density >= 0):
+            raise ValueError(f"Material.density must be >= 0, got {self.density!r}")
+
+    @property
+    def G(self) -> float:
+        """Shear modulus [Pa]."""
+        return self.E / (2.0 * (1.0 + self.nu))
+
+
+@dataclass(frozen=True)
+class BeamSection:
+    """Cross-section of a beam element, about its own centroid.
+
+    ``Iy`` is the second moment for bending in the local x-z plane (vertical bending
+    of a beam along x), ``Iz`` for the local x-y plane. ``extra_mass_per_length``
+    [kg/m] is carried mass that adds no stiffness (e.g. stiffeners, a concrete block's
+    mass when only part of it is structural).
+    """
+
+    material: str
+    area: float
+    Iy: float
+    Iz: float
+    J: float
+    shear_area_y: float | None = None
+    shear_area_z: float | None = None
+    extra_mass_per_length: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("area", "Iy", "Iz", "J"):
+            _positive("BeamSection", name, getattr(self, name))
+        for name in ("shear_area_y", "shear_area_z"):
+            if getattr(self, name) is not None:
+                _positive("BeamSection", name, getattr(self, name))
+        if self.extra_mass_per_length < 0:
+            raise ValueError(f"BeamSection.extra_mass_per_length must be >= 0, got {self.extra_mass_per_length!r}")
+
+
+@dataclass(frozen=True)
+class ShellSection:
+    """Homogeneous plate of a given thickness [m]."""
+
+    material: str
+    thickness: float
+
+    def __post_init__(self) -> None:
+        _positive("ShellSection", "thickness", self.thickness)
+
+
+FIXED = "fixed"
+FREE = "free"
+AXES = ("x", "y", "z", "rx", "ry", "rz")
+
+
+@dataclass(frozen=True)
+class Support:
+    """A bearing: per global direction a spring [N/m], ``"fixed"`` or ``"free"``.
+
+    The bearing acts at ``node + offset`` (e.g. under a girder's bottom flange), tied to
+    the node by a rigid link, so a horizontal bearing force there also exerts a moment.
+    """
+
+    name: str
+    node: int
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    x: float | str = FREE
+    y: float | str = FREE
+    z: float | str = FREE
+    rx: float | str = FREE
+    ry: float | str = FREE
+    rz: float | str = FREE
+
+    def __post_init__(self) -> None:
+        for axis in AXES:
+            value = getattr(self, axis)
+            if isinstance(value, str):
+                if value not in (FIXED, FREE):
+                    raise ValueError(
+                        f"Support {self.name!r}: {axis} must be a stiffness [N/m], 'fixed' or 'free', got {value!r}"
+                    )
+            elif not (math.isfinite(value) and value > 0):
+                raise ValueError(f"Support {self.name!r}: stiffness {axis} must be positive, got {value!r}")
+        object.__setattr__(self, "offset", tuple(float(v) for v in self.offset))
+
+    def kind(self, dof: int) -> float | str:
+        """The support condition of DOF 0..5 (x, y, z, rx, ry, rz)."""
+        return getattr(self, AXES[dof])
