@@ -1,7 +1,9 @@
-"""Every test runs in its own temporary working directory with its own modal cache,
-so nothing depends on test order or writes into the checkout or the home folder."""
+"""Shared fixtures. Every test runs in its own temporary working directory with its own modal
+cache, so nothing depends on test order or writes into the checkout or the home folder."""
 
 import pytest
+
+from bridge_ffrf import beam_bridge, paper_bridge, reduce_bridge
 
 
 @pytest.fixture(autouse=True)
@@ -10,3 +12,21 @@ def _isolated(tmp_path, monkeypatch):
     monkeypatch.setenv("VBI_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("MPLBACKEND", "Agg")
     yield
+
+
+@pytest.fixture(scope="session")
+def paper_modal(tmp_path_factory):
+    """The paper's ELASTO-WO bridge with its first 40 modes (up to about 22 Hz)."""
+    return reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=40, cache_dir=tmp_path_factory.mktemp("cache"))
+
+
+@pytest.fixture(scope="session")
+def pin_modal(tmp_path_factory):
+    """The paper's PIN-WO bridge with its first 30 modes."""
+    return reduce_bridge(paper_bridge("pin", "WO"), n_modes=30, cache_dir=tmp_path_factory.mktemp("cache"))
+
+
+@pytest.fixture(scope="session")
+def beam_modal():
+    """A 20 m simply supported beam bridge (EI 1e10 N m^2, 1e4 kg/m), 6 modes."""
+    return reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False)

@@ -5,16 +5,11 @@ import os
 import numpy as np
 import pytest
 
-from bridge_ffrf import beam_bridge, paper_bridge, reduce_bridge
+from bridge_ffrf import beam_bridge, reduce_bridge
 from scenarios import ExudynOptions, Result, Road, Scenario, SolverError, VehiclePass, run
 from vehicles import MovingForce, SprungMass, paper_truck
 
 EI, MASS, L = 1e10, 1e4, 30.0
-
-
-@pytest.fixture(scope="module")
-def paper_modal(tmp_path_factory):
-    return reduce_bridge(paper_bridge("elastomeric", "WO"), n_modes=40, cache_dir=tmp_path_factory.mktemp("cache"))
 
 
 @pytest.mark.parametrize("form", ["ffrf-modal", "ffrf-full", "modal"])

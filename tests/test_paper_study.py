@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from scenarios.paper import CASES, SCALARS, SHORT, run_study
+from scenarios.paper import CASES, SCALARS, SHORT, conclusions, run_study
 
 REFERENCE = Path(__file__).parent / "reference" / "paper_study_short.json"
 
@@ -38,14 +38,16 @@ def test_short_study_regression(short_study):
 
 
 def test_study_writes_every_table_figure_and_result(short_study):
-    out, _ = short_study
+    out, summary = short_study
     for name in ("summary.csv", "summary.md", "comparison.md", "study.json"):
         assert (out / name).stat().st_size > 0
     figures = sorted(p.name for p in out.glob("fig*.png"))
     assert [f[:5] for f in figures] == ["fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13"]
     assert len(list((out / "results").glob("*.npz"))) == len(CASES)
     text = (out / "comparison.md").read_text()
-    assert text.count("reproduced") >= 5  # every conclusion is reported either way
+    for check in conclusions(summary):  # each conclusion reported once, with the verdict computed for it
+        verdict = "reproduced" if check["reproduced"] else "NOT reproduced"
+        assert text.count(f"**{verdict}**: {check['claim']}.") == 1, check["claim"]
     rows = (out / "summary.csv").read_text().strip().splitlines()
     assert len(rows) == 1 + len(CASES)
 

@@ -1,9 +1,8 @@
 """Study layer: metrics, the integrator report, convergence bookkeeping."""
 
-import numpy as np
 import pytest
 
-from bridge_ffrf import paper_bridge, reduce_bridge
+from bridge_ffrf import reduce_bridge
 from scenarios import Road, Scenario, VehiclePass
 from scenarios.paper import PAPER_METRICS
 from scenarios.studies import converged_choice, integrator_report, metric_errors, report_csv, report_markdown
@@ -11,10 +10,9 @@ from vehicles import paper_truck
 
 
 @pytest.fixture(scope="module")
-def scenario(tmp_path_factory):
-    modal = reduce_bridge(paper_bridge("pin", "WO"), n_modes=30, cache_dir=tmp_path_factory.mktemp("c"))
+def scenario(pin_modal):
     return Scenario(
-        bridge=modal,
+        bridge=pin_modal,
         road=Road.paper(seed=0),
         duration=1.5,
         observe=["Node11", "Node74", "A1_G1"],
@@ -45,7 +43,6 @@ def test_metric_errors_and_converged_choice():
     assert metric_errors({**base, load: 101.0}, base)[load] == pytest.approx(0.01)
     ladder = [(4, {**base, load: 110.0}), (2, {**base, load: 100.5}), (1, {**base, load: 100.2}), (0.5, base)]
     assert converged_choice(ladder) == 2  # from 2 on, every entry within 1 % of the finest
-    assert np.isfinite(list(base.values())).all()
 
 
 def test_integrator_report_with_named_metrics_on_any_bridge():

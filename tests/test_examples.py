@@ -1,0 +1,37 @@
+"""Every file in examples/ runs as written: scenario files through ``vbi run``'s loader and the
+engine, sweep files through a serial sweep."""
+
+import runpy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from scenarios import Scenario, run
+from scenarios.sweep import SweepSpec, sweep
+
+EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.py"))
+
+
+def test_there_are_examples():
+    assert {p.name for p in EXAMPLES} >= {"paper_crossing.py", "sweep_speed.py"}
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_runs(path, tmp_path):
+    namespace = runpy.run_path(str(path), run_name="example")
+    assert "scenario" in namespace or "spec" in namespace, f"{path.name} defines neither 'scenario' nor 'spec'"
+    if "scenario" in namespace:
+        sc = namespace["scenario"]
+        assert isinstance(sc, Scenario)
+        r = run(sc)
+        assert r.metadata["n_steps"] > 100
+        assert all(np.all(np.isfinite(v)) for v in r.channels.values())
+        assert any(np.abs(r[c]).max() > 0 for c in r.channels if c.endswith(".acceleration"))
+    if "spec" in namespace:
+        spec = namespace["spec"]
+        assert isinstance(spec, SweepSpec)
+        records = sweep(spec, tmp_path / "store", executor="serial", save_results=False, progress=lambda *_: None)
+        assert len(records) == len(spec.cases())
+        assert all(set(r["metrics"]) == set(spec.metrics) for r in records.values())
+        assert all(np.isfinite(v) for r in records.values() for v in r["metrics"].values())
