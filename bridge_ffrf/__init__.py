@@ -3,10 +3,10 @@
 Workflow: ``paper_bridge(...)`` or ``beam_bridge(...)`` -> ``BridgeModel`` ->
 ``reduce_bridge(model, n_modes=...)`` -> ``ModalBridge``.
 
-Layers: ``model`` (the description) with its ``parts`` and JSON ``model_schema``, ``elements`` and ``sections``, ``assembly``,
-``reduction`` and ``modal``, ``deck`` (wheel-load interpolation), ``modes`` (labels),
-``mode_plots``; the paper's bridge in ``paper_model`` with its ``assumptions``; the one
-Exudyn module, ``exudyn_body``.
+Modules: ``model`` (the description) with its ``parts`` and JSON ``model_schema``;
+``elements`` and ``sections``; ``assembly``; ``reduction`` and ``modal``; ``deck`` (wheel-load
+interpolation); ``modes`` (labels) and ``mode_plots``; the paper's bridge in ``paper_model``
+with its ``assumptions``; the one Exudyn module, ``exudyn_body``.
 """
 
 from .beam import beam_bridge

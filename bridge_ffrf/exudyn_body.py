@@ -56,7 +56,7 @@ def _skew_stack(vectors: np.ndarray) -> np.ndarray:
 
 def ffrf_inertia_terms(modal: ModalBridge) -> dict[str, np.ndarray]:
     """The constant FFRF mass terms of the reduced body from the lumped translational
-    masses (nodal-based FFRF with modal reduction, Zwoelfer & Gerstmayr 2020)."""
+    masses (nodal-based FFRF with modal reduction, Zwoelfer & Gerstmayr, Acta Mech. 2021)."""
     n = len(modal.node_names)
     m_diag = modal.mass_per_node.reshape(-1)  # (3n,)
     psi = modal.mode_shapes[:, :3, :].reshape(3 * n, -1)
