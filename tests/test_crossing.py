@@ -261,3 +261,14 @@ def test_quasistatic_reaction_of_a_slow_force_equals_the_reaction():
         dyn = (r[f"{b}.reaction"] - r[f"{b}.reaction_quasistatic"])[late]
         # what remains is the viscous lag (2 zeta / omega) dR/dt ~ 60 N = 6e-4 of the force
         assert np.abs(dyn).max() < 2e-3 * 1e5, b
+
+
+def test_result_leaves_the_callers_data_alone():
+    time = np.linspace(0.0, 1.0, 5)
+    channels = {"a.load": [1.0, 2.0, 3.0, 4.0, 5.0]}
+    metadata = {"case": "x"}
+    r = Result(time, channels, {"a.load": "N"}, metadata)
+    assert channels == {"a.load": [1.0, 2.0, 3.0, 4.0, 5.0]} and metadata == {"case": "x"}
+    assert isinstance(r["a.load"], np.ndarray) and not r["a.load"].flags.writeable
+    r.metadata["extra"] = 1
+    assert "extra" not in metadata
