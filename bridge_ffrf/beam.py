@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from . import validation
 from .model import BridgeModel
 from .parts import FIXED, FREE, BeamSection, Material, Support, _positive
 
@@ -53,15 +54,14 @@ def beam_bridge(
         Nodes ``"N0"`` ... on the deck line (which is the beam axis); named deck
         points ``"span1_mid"``, ``"span2_mid"``, ...; node set ``"deck"``.
     """
-    spans = tuple(float(s) for s in spans)
+    spans = validation.numbers_("beam_bridge", "spans", spans, low=0.0, low_open=True, unit="m")
     if not spans:
-        raise ValueError("beam_bridge: spans must name at least one span")
-    for i, s in enumerate(spans):
-        _positive("beam_bridge", f"spans[{i}]", s)
+        raise ValueError("beam_bridge.spans must name at least one span")
     _positive("beam_bridge", "EI", EI)
     _positive("beam_bridge", "mass_per_length", mass_per_length)
-    if int(elements_per_span) != elements_per_span or elements_per_span < 2 or elements_per_span % 2:
-        raise ValueError(f"beam_bridge: elements_per_span must be an even integer >= 2, got {elements_per_span!r}")
+    validation.integer("beam_bridge", "elements_per_span", elements_per_span, low=2, high=10_000)
+    if elements_per_span % 2:
+        raise ValueError(f"beam_bridge.elements_per_span must be even, got {elements_per_span!r}")
     if isinstance(bearings, str):
         if bearings != "pin":
             raise ValueError(f"beam_bridge: bearings must be 'pin' or a stiffness [N/m], got {bearings!r}")

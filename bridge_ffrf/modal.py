@@ -16,6 +16,13 @@ from typing import Any
 
 import numpy as np
 
+from . import validation
+from .files import read_json_header, read_npz, write_npz_atomic
+
+#: What ``save`` writes into its header, and what ``load`` accepts.
+FILE_KIND = "vbi-modal-bridge"
+FILE_VERSION = 1
+
 _ARRAYS = (
     "node_xyz",
     "frequencies_hz",
@@ -98,6 +105,40 @@ class ModalBridge:
             arr = np.array(getattr(self, name))
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
+        self._check()
+
+    def _check(self) -> None:
+        """Shapes consistent, values finite, frequencies positive and ascending, names matching."""
+        owner = "ModalBridge"
+        f = validation.array(owner, "frequencies_hz", self.frequencies_hz, shape=(None,))
+        n, nn, nb = len(f), len(self.node_names), len(self.bearing_names)
+        if n < 1:
+            raise ValueError(f"{owner}.frequencies_hz holds no mode")
+        if not np.all(f > 0) or np.any(np.diff(f) < 0):
+            raise ValueError(f"{owner}.frequencies_hz must be positive and ascending [Hz], got {f[:6]}...")
+        validation.array(owner, "node_xyz", self.node_xyz, shape=(nn, 3))
+        validation.array(owner, "mode_shapes", self.mode_shapes, shape=(nn, 6, n))
+        validation.array(owner, "damping_ratios", self.damping_ratios, shape=(n,))
+        for name, shape in (
+            ("reaction_modal", (nb, 3, n)),
+            ("reaction_static", (nb, 3)),
+            ("reaction_direct_node", (nb, 3)),
+        ):
+            arr = getattr(self, name)
+            if nb or arr.size:  # a bridge without bearings may store them empty of any shape
+                validation.array(owner, name, arr, shape=shape)
+        validation.array(owner, "gravity_modal_force", self.gravity_modal_force, shape=(n,))
+        validation.array(owner, "mass_per_node", self.mass_per_node, shape=(nn, 3))
+        validation.array(owner, "deck_shells", self.deck_shells, shape=(None, 4))
+        for field_name in ("deck_shells", "deck_line", "reaction_direct_node"):
+            idx = np.asarray(getattr(self, field_name))
+            if idx.size and (idx.min() < -1 or idx.max() >= nn):
+                raise ValueError(f"{owner}.{field_name} refers to nodes outside 0..{nn - 1}")
+        if np.any(self.damping_ratios < 0):
+            raise ValueError(f"{owner}.damping_ratios must be >= 0")
+        for set_name, members in self.node_sets.items():
+            if any(not (0 <= int(i) < nn) for i in members):
+                raise ValueError(f"{owner}.node_sets[{set_name!r}] refers to nodes outside 0..{nn - 1}")
 
     @property
     def n_modes(self) -> int:
@@ -173,9 +214,12 @@ class ModalBridge:
 
     # ------------------------------------------------------------------ persistence
     def save(self, path: str | Path) -> Path:
-        """Write to one ``.npz`` file (written to a temporary name, then renamed)."""
+        """Write to one ``.npz`` file through a unique temporary name and a rename; a failed
+        write (a full disk) leaves no file behind and raises ``OSError``."""
         path = Path(path)
         meta = {
+            "kind": FILE_KIND,
+            "version": FILE_VERSION,
             "name": self.name,
             "node_names": list(self.node_names),
             "node_sets": {k: list(v) for k, v in self.node_sets.items()},
@@ -183,22 +227,25 @@ class ModalBridge:
             "bearing_names": list(self.bearing_names),
             "metadata": self.metadata,
         }
-        tmp = path.with_name(path.name + ".tmp.npz")
-        np.savez(tmp, meta=np.array(json.dumps(meta)), **{k: getattr(self, k) for k in _ARRAYS})
-        tmp.replace(path)
-        return path
+        arrays = {k: getattr(self, k) for k in _ARRAYS}
+        return write_npz_atomic(path, meta=np.array(json.dumps(meta)), **arrays)
 
     @classmethod
     def load(cls, path: str | Path) -> ModalBridge:
-        with np.load(Path(path), allow_pickle=False) as data:
-            meta = json.loads(str(data["meta"]))
-            arrays = {k: data[k] for k in _ARRAYS}
-        return cls(
-            name=meta["name"],
-            node_names=tuple(meta["node_names"]),
-            node_sets={k: tuple(v) for k, v in meta["node_sets"].items()},
-            rayleigh=tuple(meta["rayleigh"]),
-            bearing_names=tuple(meta["bearing_names"]),
-            metadata=meta["metadata"],
-            **arrays,
-        )
+        """Read a bridge written by ``save``; ``ValueError`` naming the file if it is missing,
+        damaged, of another kind or inconsistent (shapes, non-finite values)."""
+        data = read_npz("modal bridge", path, ("meta", *_ARRAYS))
+        meta = read_json_header("modal bridge", path, data["meta"], FILE_KIND, FILE_VERSION)
+        arrays = {k: data[k] for k in _ARRAYS}
+        try:
+            return cls(
+                name=meta["name"],
+                node_names=tuple(meta["node_names"]),
+                node_sets={k: tuple(v) for k, v in meta["node_sets"].items()},
+                rayleigh=tuple(meta["rayleigh"]),
+                bearing_names=tuple(meta["bearing_names"]),
+                metadata=meta["metadata"],
+                **arrays,
+            )
+        except (KeyError, TypeError, ValueError) as err:
+            raise ValueError(f"modal bridge {path}: inconsistent content ({type(err).__name__}: {err})") from None

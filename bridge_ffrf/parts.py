@@ -5,12 +5,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
+from . import validation
 
 
 def _positive(owner: str, name: str, value: float) -> None:
-    if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{owner}.{name} must be a positive finite number, got {value!r}")
+    """A finite number > 0, never a bool (``bridge_ffrf.validation.positive``)."""
+    validation.positive(owner, name, value)
 
 
 @dataclass(frozen=True)

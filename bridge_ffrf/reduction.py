@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -21,6 +22,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from . import validation
 from .assembly import CONSTRAINT, SPRING, SystemMatrices, assemble, bearing_reactions, solve_static
 from .modal import ModalBridge
 from .model import BridgeModel
@@ -176,10 +178,22 @@ def reduce_bridge(
     -------
     ModalBridge
     """
-    if not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
-        raise ValueError(f"n_modes must be a positive integer, got {n_modes!r}")
-    if len(damping_ratios) != 2 or not all(0 <= z < 1 for z in damping_ratios):
-        raise ValueError(f"damping_ratios must be two ratios in [0, 1), got {damping_ratios!r}")
+    if not isinstance(model, BridgeModel):
+        raise TypeError(f"reduce_bridge.model must be a BridgeModel, got {type(model).__name__}")
+    validation.integer("reduce_bridge", "n_modes", n_modes, low=1)
+    validation.flag("reduce_bridge", "guyan", guyan)
+    validation.flag("reduce_bridge", "cache", cache)
+    ratios = validation.numbers_("reduce_bridge", "damping_ratios", damping_ratios, low=0.0)
+    if len(ratios) != 2 or not all(z < 1 for z in ratios):
+        raise ValueError(f"reduce_bridge.damping_ratios must be two ratios in [0, 1), got {damping_ratios!r}")
+    if isinstance(damping_modes, str):
+        validation.choice("reduce_bridge", "damping_modes", damping_modes, ("vertical",))
+    else:
+        modes = validation.sequence("reduce_bridge", "damping_modes", damping_modes)
+        if len(modes) != 2:
+            raise ValueError(f"reduce_bridge.damping_modes must be 'vertical' or two mode numbers, got {modes!r}")
+        for i, m in enumerate(modes):
+            validation.integer("reduce_bridge", f"damping_modes[{i}]", m, low=1, high=int(n_modes))
     settings = {
         "n_modes": int(n_modes),
         "guyan": bool(guyan),
@@ -190,8 +204,9 @@ def reduce_bridge(
     if cache:
         folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
         path = folder / f"modal-{_cache_key(model, settings)}.npz"
-        if path.exists():
-            return ModalBridge.load(path)
+        cached = _read_cache(path)
+        if cached is not None:
+            return cached
 
     system = assemble(model)
     T = system.T
@@ -231,7 +246,7 @@ def reduce_bridge(
     u_static = solve_static(system, f_gravity)
     static = bearing_reactions(system, u_static, f_gravity)
     names, r_modal, r_direct = _reaction_maps(model, system, phi_full)
-    r_static = np.array([[static.get((nm, a), 0.0) for a in range(3)] for nm in names])
+    r_static = np.array([[static.get((nm, a), 0.0) for a in range(3)] for nm in names]).reshape(len(names), 3)
 
     if len(model.shell_nodes):
         deck_shells, deck_line = np.array(model.shell_nodes), np.zeros(0, int)
@@ -267,9 +282,32 @@ def reduce_bridge(
         metadata=metadata,
     )
     if path is not None:
+        _write_cache(modal, path)
+    return modal
+
+
+def _read_cache(path: Path) -> ModalBridge | None:
+    """The cached bridge, or None if there is none; an unreadable entry is warned about and
+    recomputed (a cache never decides a result)."""
+    if not path.exists():
+        return None
+    try:
+        return ModalBridge.load(path)
+    except (ValueError, OSError) as err:
+        warnings.warn(f"modal cache entry unreadable, recomputing it: {err}", stacklevel=3)
+        return None
+
+
+def _write_cache(modal: ModalBridge, path: Path) -> None:
+    """Store ``modal``; when the folder cannot be written (read-only, full disk) warn and go on
+    without caching: the computed bridge is returned all the same."""
+    try:
         path.parent.mkdir(parents=True, exist_ok=True)
         modal.save(path)
-    return modal
+    except OSError as err:
+        warnings.warn(
+            f"modal cache not written ({path.parent}: {err.strerror or err}); continuing without it", stacklevel=3
+        )
 
 
 def _scipy_version() -> str:

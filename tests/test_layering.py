@@ -23,6 +23,8 @@ PLOTTING_MODULES = {
     "scenarios.sweep.plots",
     "scenarios.paper.figures",
 }
+#: The shared validation layer: it imports nothing of the project, and every package may use it.
+VALIDATION = "bridge_ffrf.validation"
 #: For each layer (a module prefix), the project modules it must not import.
 FORBIDDEN = {
     "bridge_ffrf": ("vehicles", "postproc", "scenarios"),
@@ -102,9 +104,14 @@ def test_layer_imports_nothing_above_it(layer):
         for m, found in IMPORTS.items()
         if within(m, layer)
         for i in found
-        if any(within(i, f) for f in FORBIDDEN[layer]) and not within(i, layer)
+        if any(within(i, f) for f in FORBIDDEN[layer]) and not within(i, layer) and not within(i, VALIDATION)
     ]
     assert not violations, violations
+
+
+def test_the_validation_layer_imports_nothing_of_the_project():
+    project = [i for i in IMPORTS[VALIDATION] if any(within(i, p) for p in PACKAGES)]
+    assert not project, project
 
 
 def test_exudyn_is_imported_in_exactly_three_modules():

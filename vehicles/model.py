@@ -12,10 +12,11 @@ builds the Exudyn multibody model.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
+
+import bridge_ffrf.validation as validation
 
 GRAVITY = 9.80665
 DOF_NAMES = ("z", "rx", "ry")
@@ -24,9 +25,8 @@ NODE_COORDINATE = {"z": 2, "rx": 3, "ry": 4}
 
 
 def _positive(owner: str, name: str, value: float, allow_zero: bool = False) -> None:
-    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        raise ValueError(f"{owner}.{name} must be {'>= 0' if allow_zero else 'positive'}, got {value!r}")
+    """A finite number > 0 (>= 0 with ``allow_zero``), never a bool: ``bridge_ffrf.validation``."""
+    (validation.nonnegative if allow_zero else validation.positive)(owner, name, value)
 
 
 @dataclass(frozen=True)

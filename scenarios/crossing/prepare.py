@@ -7,10 +7,12 @@ nowhere else, so every engine integrates the same problem.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
+from bridge_ffrf import validation as v
 from bridge_ffrf.deck import DeckInterpolator
 
 from .contact import ContactTables
@@ -53,13 +55,59 @@ class Prepared:
         return self.n_steps * self.step_size
 
 
+#: A vehicle must take at least this many steps to cross the bridge: each step then moves
+#: its wheels by at most 1 % of the bridge length, so the deck's shape functions, the road
+#: and the bridge's response are sampled along the whole crossing.
+MIN_STEPS_PER_CROSSING = 100
+
+
 def prepare(scenario: Scenario, layout: str) -> Prepared:
     """Build deck interpolation, wheels (``layout``: see ``scenarios.crossing.wheels``), the
-    time grid and the contact tables of ``scenario``; checks every tyre stays on the road."""
+    time grid and the contact tables of ``scenario``.
+
+    Refuses (``ValueError`` naming the quantity) probes off the deck, tyres off the road, a
+    step too coarse for the crossing (``MIN_STEPS_PER_CROSSING``) and tables above the size
+    limit; warns when the highest mode kept is above the Nyquist frequency of the step.
+    """
     deck = DeckInterpolator(scenario.bridge)
     h = scenario.step_size
-    n_steps = int(round(scenario.end_time(deck.x_range[1] - deck.x_range[0]) / h))
+    length = deck.x_range[1] - deck.x_range[0]
+    _check_probes(scenario, deck)
+    for p in scenario.passes:
+        steps = length / p.speed / h
+        if steps < MIN_STEPS_PER_CROSSING:
+            raise ValueError(
+                f"VehiclePass {p.name!r}: at {p.speed:g} m/s with step_size {h:g} s the {length:g} m bridge is "
+                f"crossed in {steps:.3g} steps, fewer than {MIN_STEPS_PER_CROSSING}; use step_size <= "
+                f"{length / p.speed / MIN_STEPS_PER_CROSSING:.3g} s"
+            )
+    n_steps = int(round(scenario.end_time(length) / h))
+    n_wheels = sum(len(p.vehicle.model().tyres) for p in scenario.passes)
+    v.size(
+        "Scenario", "the contact tables (steps x wheels x modes)", (n_steps + 1) * n_wheels * scenario.bridge.n_modes
+    )
+    f_max = float(scenario.bridge.frequencies_hz[-1])
+    if f_max > 0.5 / h:
+        warnings.warn(
+            f"the highest mode kept ({f_max:.4g} Hz) is above the Nyquist frequency of step_size {h:g} s "
+            f"({0.5 / h:.4g} Hz): its response is aliased in every channel; use step_size <= {0.5 / f_max:.3g} s "
+            "or fewer modes",
+            stacklevel=3,
+        )
     wheels = build_wheels(scenario, deck, layout)
     check_road(scenario.road, wheels, n_steps * h)
     tables = ContactTables(scenario.bridge, scenario.road, wheels, h, n_steps, deck)
     return Prepared(scenario, deck, wheels, tables, h, n_steps)
+
+
+def _check_probes(scenario: Scenario, deck: DeckInterpolator) -> None:
+    (x0, x1), (y0, y1) = deck.x_range, deck.y_range
+    tol = 1e-9 * max(1.0, abs(x1))
+    for o in scenario.observe:
+        if isinstance(o, tuple):
+            name, x, y = o
+            if not (x0 - tol <= x <= x1 + tol and y0 - tol <= y <= y1 + tol):
+                raise ValueError(
+                    f"Scenario.observe: probe {name!r} at (x = {x:g}, y = {y:g}) m is off the deck, which spans "
+                    f"x = {x0:g} .. {x1:g} m, y = {y0:g} .. {y1:g} m"
+                )

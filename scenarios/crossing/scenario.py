@@ -7,10 +7,10 @@ Newton tolerance) is that engine's options dataclass (``scenarios.engines``).
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from bridge_ffrf import validation as v
 from bridge_ffrf.modal import ModalBridge
 
 from ..road import Road
@@ -47,18 +47,19 @@ class VehiclePass:
     name: str = "vehicle"
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed > 0):
-            raise ValueError(f"VehiclePass.speed must be positive [m/s], got {self.speed!r}")
-        if self.direction not in (1, -1):
-            raise ValueError(f"VehiclePass.direction must be +1 or -1, got {self.direction!r}")
-        if not math.isfinite(self.lateral_position):
-            raise ValueError(f"VehiclePass.lateral_position must be finite, got {self.lateral_position!r}")
-        if not hasattr(self.vehicle, "model"):
-            raise ValueError(
-                f"VehiclePass.vehicle must be a vehicle from `vehicles`, got {type(self.vehicle).__name__}"
+        if isinstance(self.vehicle, type) or not callable(getattr(self.vehicle, "model", None)):
+            what = (
+                f"the class {self.vehicle.__name__}" if isinstance(self.vehicle, type) else type(self.vehicle).__name__
             )
-        if "." in self.name or not self.name:
-            raise ValueError(f"VehiclePass.name must be non-empty without '.', got {self.name!r}")
+            raise TypeError(
+                f"VehiclePass.vehicle must be a vehicle instance from `vehicles` (e.g. paper_truck()), got {what}"
+            )
+        v.positive("VehiclePass", "speed", self.speed, "m/s")
+        v.number("VehiclePass", "lateral_position", self.lateral_position, unit="m")
+        if self.start_position is not None:
+            v.number("VehiclePass", "start_position", self.start_position, unit="m")
+        v.choice("VehiclePass", "direction", v.integer("VehiclePass", "direction", self.direction), (1, -1))
+        v.text("VehiclePass", "name", self.name, forbid=".")
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,26 +97,41 @@ class Scenario:
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "passes", tuple(self.passes))
-        object.__setattr__(self, "observe", tuple(tuple(o) if isinstance(o, list) else o for o in self.observe))
-        if not self.passes:
+        if not isinstance(self.bridge, ModalBridge):
+            raise TypeError(
+                f"Scenario.bridge must be a ModalBridge (reduce_bridge(...)), got {type(self.bridge).__name__}"
+            )
+        if not isinstance(self.road, Road):
+            raise TypeError(f"Scenario.road must be a Road (Road.paper(...), ...), got {type(self.road).__name__}")
+        passes = v.sequence("Scenario", "passes", self.passes, kind=VehiclePass)
+        if not passes:
             raise ValueError("Scenario.passes must hold at least one VehiclePass")
-        names = [p.name for p in self.passes]
+        names = [p.name for p in passes]
         if len(set(names)) != len(names):
-            raise ValueError(f"VehiclePass names must be unique, got {names}")
-        if not (math.isfinite(self.step_size) and self.step_size > 0):
-            raise ValueError(f"Scenario.step_size must be positive [s], got {self.step_size!r}")
-        if self.duration is not None and not (math.isfinite(self.duration) and self.duration > self.step_size):
-            raise ValueError(f"Scenario.duration must exceed the step size [s], got {self.duration!r}")
-        if not (math.isfinite(self.tail) and self.tail >= 0):
-            raise ValueError(f"Scenario.tail must be >= 0 [s], got {self.tail!r}")
+            raise ValueError(f"Scenario.passes: VehiclePass names must be unique, got {names}")
+        object.__setattr__(self, "passes", passes)
+        v.positive("Scenario", "step_size", self.step_size, "s")
+        if self.duration is not None:
+            v.number("Scenario", "duration", self.duration, low=self.step_size, low_open=True, unit="s")
+        v.nonnegative("Scenario", "tail", self.tail, "s")
+        v.flag("Scenario", "tyre_lift_off", self.tyre_lift_off)
+        if not isinstance(self.metadata, dict):
+            raise TypeError(f"Scenario.metadata must be a dict, got {type(self.metadata).__name__}")
         object.__setattr__(self, "metadata", dict(self.metadata))  # our own copy: the caller's dict stays theirs
-        for o in self.observe:
+        observe = tuple(tuple(o) if isinstance(o, list) else o for o in v.sequence("Scenario", "observe", self.observe))
+        for i, o in enumerate(observe):
             if isinstance(o, str):
                 if o not in self.bridge.bearing_names:
                     self.bridge.node_index(o)  # raises with suggestions
-            elif not (isinstance(o, tuple) and len(o) == 3 and isinstance(o[0], str)):
-                raise ValueError(f"observe entries are node or bearing names or (name, x, y) probes, got {o!r}")
+            elif isinstance(o, tuple) and len(o) == 3 and isinstance(o[0], str):
+                v.text("Scenario", f"observe[{i}] name", o[0], forbid=".")
+                v.number("Scenario", f"observe[{i}] x", o[1], unit="m")
+                v.number("Scenario", f"observe[{i}] y", o[2], unit="m")
+            else:
+                raise TypeError(
+                    f"Scenario.observe[{i}] must be a node or bearing name or a (name, x, y) probe, got {o!r}"
+                )
+        object.__setattr__(self, "observe", observe)
 
     def with_(self, **changes) -> Scenario:
         """A copy with some fields replaced (``scenario.with_(step_size=5e-4)``)."""

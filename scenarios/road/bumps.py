@@ -5,10 +5,11 @@ x is the bridge coordinate [m] (0 at the A1 expansion joint); heights are upward
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
+
+import bridge_ffrf.validation as validation
 
 TRACK_NAMES = ("left", "right")
 BUMP_SHAPES = ("haversine", "half-sine", "trapezoid", "step")
@@ -45,18 +46,13 @@ class Bump:
     ramp: float | None = None
 
     def __post_init__(self) -> None:
-        if not math.isfinite(self.position):
-            raise ValueError(f"Bump.position must be finite, got {self.position!r}")
-        if not (math.isfinite(self.height) and self.height >= 0):
-            raise ValueError(f"Bump.height must be >= 0 [m], got {self.height!r}")
-        if not (math.isfinite(self.length) and self.length > 0):
-            raise ValueError(f"Bump.length must be positive [m], got {self.length!r}")
-        if self.shape not in BUMP_SHAPES:
-            raise ValueError(f"unknown Bump.shape {self.shape!r}; valid: {BUMP_SHAPES}")
-        if self.track not in TRACK_NAMES + ("both",):
-            raise ValueError(f"unknown Bump.track {self.track!r}; valid: left, right, both")
-        if self.ramp is not None and not 0 < self.ramp <= self.length / 2:
-            raise ValueError(f"Bump.ramp must lie in (0, length/2], got {self.ramp!r}")
+        validation.number("Bump", "position", self.position, unit="m")
+        validation.nonnegative("Bump", "height", self.height, "m")  # a dip is not a bump
+        validation.positive("Bump", "length", self.length, "m")
+        validation.choice("Bump", "shape", self.shape, BUMP_SHAPES)
+        validation.choice("Bump", "track", self.track, TRACK_NAMES + ("both",))
+        if self.ramp is not None:
+            validation.number("Bump", "ramp", self.ramp, low=0.0, low_open=True, high=self.length / 2, unit="m")
 
     def applies_to(self, track: str) -> bool:
         return self.track in (track, "both")

@@ -4,16 +4,40 @@ from __future__ import annotations
 
 import csv
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 
+#: A profile whose mean elevation is further than this from zero is warned about [m]: the
+#: vehicles start in equilibrium at elevation zero, so the offset would load them at once.
+DATUM_WARNING = 0.05
+#: Largest profile file read [bytes] (about 10 million rows of three numbers).
+MAX_FILE_BYTES = 500_000_000
+
+
 def read_profile_csv(path: str | Path) -> tuple[float, float, np.ndarray, np.ndarray]:
-    """(x0 [m], dx [m], elevations (2, n) [m], slopes (2, n) [-]) of a measured profile."""
+    """(x0 [m], dx [m], elevations (2, n) [m], slopes (2, n) [-]) of a measured profile.
+
+    Raises ``ValueError`` naming the file (and the line) for a missing, binary, empty, ragged,
+    non-numeric, non-finite or non-uniform file; warns when the profile's mean is further than
+    ``DATUM_WARNING`` from zero.
+    """
     path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"road profile {path}: no such file")
+    if path.stat().st_size > MAX_FILE_BYTES:
+        raise ValueError(f"road profile {path}: {path.stat().st_size:.3g} bytes, more than {MAX_FILE_BYTES:.3g}")
+    try:
+        return _read(path)
+    except UnicodeDecodeError as err:
+        raise ValueError(f"road profile {path}: not a text CSV file ({err.reason} at byte {err.start})") from None
+
+
+def _read(path: Path) -> tuple[float, float, np.ndarray, np.ndarray]:
     rows: list[list[float]] = []
-    with open(path, newline="") as fh:
+    with open(path, newline="", encoding="utf-8") as fh:
         reader = csv.reader(fh)
         header = [h.strip().lower() for h in next(reader, [])]
         if header != ["x", "left", "right"]:
@@ -42,6 +66,13 @@ def read_profile_csv(path: str | Path) -> tuple[float, float, np.ndarray, np.nda
     dx = float(steps.mean())
     elev = data[:, 1:].T
     slope = np.gradient(elev, dx, axis=1, edge_order=2)
+    datum = float(np.abs(elev.mean(axis=1)).max())
+    if datum > DATUM_WARNING:
+        warnings.warn(
+            f"road profile {path}: its mean elevation is {datum:.3g} m from zero; vehicles start in equilibrium "
+            "at zero, so the offset loads them at once (subtract the profile's mean or datum)",
+            stacklevel=3,
+        )
     return float(x[0]), dx, elev, slope
 
 

@@ -17,9 +17,11 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
+import bridge_ffrf.validation as validation
+
 from .bumps import TRACK_NAMES, Bump, paper_bumps
 from .io import read_profile_csv
-from .psd import DEFAULT_BAND, DEFAULT_COMPONENTS
+from .psd import DEFAULT_BAND, DEFAULT_COMPONENTS, TRACKS
 from .psd import psd as make_psd
 from .synthesis import sample_components, synthesize_grid
 
@@ -159,13 +161,25 @@ class Road:
         **psd_params
             Passed to the PSD model (``alpha``, ``beta``, ``n``; ``road_class``).
         """
-        if not (math.isfinite(length) and length > 0):
-            raise ValueError(f"length must be positive [m], got {length!r}")
-        if not (math.isfinite(step) and 0 < step < length):
-            raise ValueError(f"step must lie in (0, length) [m], got {step!r}")
+        start, length, step = _grid("Road.random", start, length, step)
+        if not isinstance(tracks, str) or tracks not in TRACKS:
+            raise ValueError(f"Road.random.tracks: unknown tracks option {tracks!r}; valid: {TRACKS}")
+        validation.positive("Road.random", "track_width", track_width, "m")
+        validation.choice("Road.random", "sided", sided, ("one", "two"))
+        validation.integer("Road.random", "n_components", n_components, low=1, high=1_000_000)
+        band = validation.numbers_("Road.random", "band", band, low=0.0, low_open=True, unit="c/m")
+        if len(band) != 2 or not band[0] < band[1]:
+            raise ValueError(f"Road.random.band must be (low, high) with low < high [c/m], got {band!r}")
+        if tyre_patch is not None:
+            validation.positive("Road.random", "tyre_patch", tyre_patch, "m")
+        bumps = validation.sequence("Road.random", "bumps", bumps, kind=Bump)
         spectrum = make_psd(generator, **psd_params)
+        if not isinstance(seed, np.random.Generator) and seed is not None:
+            seed = validation.seed("Road.random", "seed", seed)
         rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
         n = int(round(length / step)) + 1
+        # the synthesis holds (block x components) tables; the grid itself is n floats per track
+        validation.size("Road.random", "the road grid (length / step)", n)
         nyquist = 0.5 / step
         if band[1] > nyquist:
             raise ValueError(f"band upper limit {band[1]} c/m exceeds the grid's Nyquist {nyquist:g} c/m")
@@ -196,6 +210,7 @@ class Road:
     def paper(cls, seed: int | np.random.Generator | None = 0, bumps: bool = True, **options) -> Road:
         """The paper's road: its PSD (alpha 1e-7 m^2 c/m, beta 0.05 c/m, n 2), both tracks
         (isotropic coherence over the 1.86 m tread), and the A1-joint bumps."""
+        validation.flag("Road.paper", "bumps", bumps)
         return cls.random("paper", seed=seed, bumps=paper_bumps() if bumps else (), **options)
 
     @classmethod
@@ -206,9 +221,9 @@ class Road:
     @classmethod
     def smooth(cls, start: float = -100.0, length: float = 312.0, step: float = 0.02, bumps=()) -> Road:
         """A perfectly smooth road (bumps optional)."""
-        if not (math.isfinite(length) and length > 0):
-            raise ValueError(f"length must be positive [m], got {length!r}")
-        n = int(round(length / step)) + 1
+        start, length, step = _grid("Road.smooth", start, length, step)
+        bumps = validation.sequence("Road.smooth", "bumps", bumps, kind=Bump)
+        n = validation.size("Road.smooth", "the road grid (length / step)", int(round(length / step)) + 1)
         zero = np.zeros((2, n))
         return cls(float(start), float(step), zero, zero, tuple(bumps), {"generator": "smooth"})
 
@@ -221,3 +236,11 @@ class Road:
         """
         x0, dx, elev, slope = read_profile_csv(path)
         return cls(x0, dx, elev, slope, tuple(bumps), {"generator": "csv", "path": str(path)})
+
+
+def _grid(owner: str, start, length, step) -> tuple[float, float, float]:
+    """Checked grid start [m], length [m] and step [m] (0 < step < length)."""
+    start = validation.number(owner, "start", start, unit="m")
+    length = validation.positive(owner, "length", length, "m")
+    step = validation.number(owner, "step", step, low=0.0, low_open=True, high=length, high_open=True, unit="m")
+    return start, length, step

@@ -15,11 +15,14 @@ component of an independent draw (its own frequencies as well as phases).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.special import k1
+
+import bridge_ffrf.validation as validation
 
 DEFAULT_BAND = (0.01, 10.0)  # [c/m], ISO 8608:2016 useful range
 DEFAULT_COMPONENTS = 2000
@@ -49,10 +52,9 @@ class PaperPSD:
     name: str = "paper"
 
     def __post_init__(self) -> None:
-        for f in ("alpha", "beta", "n"):
-            v = getattr(self, f)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"PaperPSD.{f} must be positive, got {v!r}")
+        validation.positive("PaperPSD", "alpha", self.alpha, "m^2 c/m")
+        validation.positive("PaperPSD", "beta", self.beta, "c/m")
+        validation.number("PaperPSD", "n", self.n, low=0.5, high=5.0)  # road PSD exponents lie near 2
 
     def __call__(self, omega: np.ndarray) -> np.ndarray:
         omega = np.asarray(omega, float)
@@ -81,8 +83,11 @@ class ISO8608PSD:
     gd0: float = field(init=False)
 
     def __post_init__(self) -> None:
-        if self.road_class not in ISO_CLASSES:
-            raise ValueError(f"unknown ISO 8608 road class {self.road_class!r}; valid: {sorted(ISO_CLASSES)}")
+        if not isinstance(self.road_class, str) or self.road_class not in ISO_CLASSES:
+            raise ValueError(
+                f"ISO8608PSD.road_class: unknown road class {self.road_class!r}; valid: {sorted(ISO_CLASSES)}"
+            )
+        validation.number("ISO8608PSD", "waviness", self.waviness, low=0.5, high=5.0)
         object.__setattr__(self, "gd0", ISO_CLASSES[self.road_class])
 
     def __call__(self, omega: np.ndarray) -> np.ndarray:
@@ -116,9 +121,14 @@ TRACKS = ("identical", "independent", "isotropic")
 
 def psd(name: str, **params) -> PaperPSD | ISO8608PSD | SmoothPSD:
     """A PSD model by registry name."""
-    if name not in GENERATORS:
+    if not isinstance(name, str) or name not in GENERATORS:
         raise ValueError(f"unknown road generator {name!r}; valid: {sorted(GENERATORS)} (or Road.from_csv)")
-    return GENERATORS[name](**params)
+    cls = GENERATORS[name]
+    known = {f.name for f in dataclasses.fields(cls) if f.init and f.name != "name"}
+    unknown = sorted(set(params) - known)
+    if unknown:
+        raise TypeError(f"road generator {name!r} takes no parameter {unknown}; its parameters: {sorted(known)}")
+    return cls(**params)
 
 
 def isotropic_coherence(omega: np.ndarray, track_width: float) -> np.ndarray:

@@ -1,0 +1,84 @@
+"""Files that survive: atomic writes through unique temporary names, and readers that name the
+file and the problem instead of raising a library's internal error.
+
+A write goes to ``.<name>.<pid>.<random>.tmp`` in the target's folder and is renamed over the
+target only when complete, so readers never see a partial file, concurrent writers never share
+a temporary name, and a failed write (a full disk) removes its temporary file and raises.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import zipfile
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+
+def _temporary(path: Path) -> Path:
+    return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
+
+
+def write_text_atomic(path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically (see the module docstring)."""
+    path = Path(path)
+    tmp = _temporary(path)
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_npz_atomic(path, **arrays) -> Path:
+    """``numpy.savez`` to ``path`` atomically (see the module docstring)."""
+    path = Path(path)
+    tmp = _temporary(path)
+    try:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_npz(what: str, path, required: Iterable[str]) -> dict[str, np.ndarray]:
+    """Every array of an ``.npz`` file, or ``ValueError`` naming the file and the problem
+    (missing, unreadable, truncated, not an archive, or without a ``required`` entry)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{what} {path}: no such file")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            missing = [k for k in required if k not in data.files]
+            if missing:
+                raise ValueError(f"{what} {path}: not a {what} file (no {missing[0]!r} entry)")
+            return {k: data[k] for k in data.files}
+    except (zipfile.BadZipFile, EOFError, OSError, KeyError) as err:
+        raise ValueError(f"{what} {path}: unreadable ({type(err).__name__}: {err})") from None
+    except ValueError as err:
+        if str(err).startswith(f"{what} {path}"):
+            raise
+        raise ValueError(f"{what} {path}: unreadable ({err})") from None
+
+
+def read_json_header(what: str, path, raw: np.ndarray, kind: str | None, version: int) -> dict:
+    """The JSON header stored in an ``.npz`` entry, checked for its ``kind`` and ``version``."""
+    try:
+        header = json.loads(str(raw))
+    except (json.JSONDecodeError, TypeError) as err:
+        raise ValueError(f"{what} {path}: damaged header ({err})") from None
+    if not isinstance(header, dict):
+        raise ValueError(f"{what} {path}: damaged header (not a JSON object)")
+    if kind is not None and header.get("kind", kind) != kind:
+        raise ValueError(f"{what} {path}: holds a {header.get('kind')!r}, not a {kind!r}")
+    if header.get("version", version) != version:
+        raise ValueError(f"{what} {path}: format version {header.get('version')!r}, this program reads {version}")
+    return header
