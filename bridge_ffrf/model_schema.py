@@ -101,26 +101,52 @@ def model_to_dict(model) -> dict[str, Any]:
 
 def model_from_dict(data: Mapping[str, Any], cls):
     """Rebuild a ``cls`` (a ``BridgeModel``) from ``model_to_dict`` output (e.g. loaded from JSON)."""
+    if not isinstance(data, Mapping):
+        raise TypeError(f"BridgeModel.from_dict takes a mapping (parsed JSON), got {type(data).__name__}")
     if data.get("schema") != SCHEMA_NAME:
-        raise ValueError(f"schema must be {SCHEMA_NAME!r}, got {data.get('schema')!r}")
+        raise ValueError(f"BridgeModel.from_dict: schema must be {SCHEMA_NAME!r}, got {data.get('schema')!r}")
     if data.get("version") != SCHEMA_VERSION:
-        raise ValueError(f"schema version must be {SCHEMA_VERSION}, got {data.get('version')!r}")
+        raise ValueError(f"BridgeModel.from_dict: schema version must be {SCHEMA_VERSION}, got {data.get('version')!r}")
+    try:
+        return _from_dict(data, cls)
+    except KeyError as err:
+        raise ValueError(f"BridgeModel.from_dict: missing entry {err}") from None
+    except (TypeError, AttributeError) as err:
+        raise ValueError(f"BridgeModel.from_dict: malformed entry ({err})") from None
+
+
+def _table(name: str, rows, width: tuple[int, ...], dtype) -> np.ndarray:
+    """Rows of a list field as an array of shape (n, *width), refusing other shapes (a
+    transposed table is an error, not a reshape)."""
+    a = np.array(rows, dtype)
+    if a.size == 0:
+        return a.reshape(0, *width)
+    if a.shape[1:] != width:
+        raise ValueError(
+            f"BridgeModel.from_dict: {name} must be rows of shape {width}, got an array of shape {a.shape}"
+        )
+    return a
+
+
+def _from_dict(data, cls):
     beams = data["beams"]
     shells = data["shells"]
     masses = data["lumped_masses"]
     return cls(
         name=data["name"],
         node_names=tuple(data["nodes"]["names"]),
-        node_xyz=np.array(data["nodes"]["xyz"], float).reshape(-1, 3),
+        node_xyz=_table("nodes.xyz", data["nodes"]["xyz"], (3,), float),
         materials={k: Material(**v) for k, v in data["materials"].items()},
         beam_sections={k: BeamSection(**v) for k, v in data["beam_sections"].items()},
         shell_sections={k: ShellSection(**v) for k, v in data["shell_sections"].items()},
-        beam_nodes=np.array([b["nodes"] for b in beams], int).reshape(-1, 2),
+        beam_nodes=_table("beams[].nodes", [b["nodes"] for b in beams], (2,), int),
         beam_section=tuple(b["section"] for b in beams),
-        beam_offsets=np.array([[b["offset_i"], b["offset_j"]] for b in beams], float).reshape(-1, 2, 3),
-        beam_orientation=np.array([b["orientation"] for b in beams], float).reshape(-1, 3),
+        beam_offsets=_table(
+            "beams[].offset_i/offset_j", [[b["offset_i"], b["offset_j"]] for b in beams], (2, 3), float
+        ),
+        beam_orientation=_table("beams[].orientation", [b["orientation"] for b in beams], (3,), float),
         beam_names=tuple(b["name"] for b in beams),
-        shell_nodes=np.array([s["nodes"] for s in shells], int).reshape(-1, 4),
+        shell_nodes=_table("shells[].nodes", [s["nodes"] for s in shells], (4,), int),
         shell_section=tuple(s["section"] for s in shells),
         shell_names=tuple(s["name"] for s in shells),
         lumped_mass_nodes=np.array([m["node"] for m in masses], int),
@@ -135,6 +161,6 @@ def model_from_dict(data: Mapping[str, Any], cls):
             for s in data["supports"]
         ),
         node_sets={k: tuple(v) for k, v in data["node_sets"].items()},
-        restraints=np.array(data.get("restraints", []), int).reshape(-1, 2),
+        restraints=_table("restraints", data.get("restraints", []), (2,), int),
         gravity=float(data["gravity"]),
     )

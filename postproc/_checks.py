@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+import bridge_ffrf.validation as validation
 
 
 def as_signal(values, name: str = "signal") -> np.ndarray:
     """A 1-D float array with at least two finite samples, or ValueError naming the problem."""
-    x = np.asarray(values, dtype=float)
+    if isinstance(values, (str, bytes, dict)) or values is None:
+        raise TypeError(f"{name} must be an array of numbers, got {type(values).__name__}")
+    try:
+        x = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"{name} must be an array of numbers: {err}") from None
     if x.ndim != 1:
         raise ValueError(f"{name} must be one-dimensional, got shape {x.shape}")
     if x.size < 2:
@@ -20,13 +25,17 @@ def as_signal(values, name: str = "signal") -> np.ndarray:
     return x
 
 
+#: Highest sampling rate accepted [Hz]: far above any structural record (the paper's 1 kHz);
+#: the band analysis pads a record to resolve the 1 Hz band, so a higher rate means a
+#: proportionally larger transform.
+MAX_RATE = 1e6
+
+
 def as_rate(fs) -> float:
-    if not (isinstance(fs, (int, float, np.floating, np.integer)) and math.isfinite(fs) and fs > 0):
-        raise ValueError(f"fs must be a positive sampling rate [Hz], got {fs!r}")
-    return float(fs)
+    """A sampling rate in (0, MAX_RATE] Hz."""
+    return validation.number("", "fs", fs, low=0.0, low_open=True, high=MAX_RATE, unit="Hz")
 
 
 def as_reference(reference) -> float:
-    if not (math.isfinite(reference) and reference > 0):
-        raise ValueError(f"reference must be a positive acceleration [m/s^2], got {reference!r}")
-    return float(reference)
+    """A reference acceleration a0 > 0 [m/s^2]."""
+    return validation.positive("", "reference", reference, "m/s^2")

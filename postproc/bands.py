@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
+import bridge_ffrf.validation as validation
+
 from ._checks import as_rate, as_reference, as_signal
 from .weighting import frequency_response, get_weighting
 
@@ -51,8 +53,8 @@ def third_octave_bands(bands: tuple[float, float] = DEFAULT_BANDS) -> dict[str, 
 
     Returns a dict with ``centre``, ``lower``, ``upper`` [Hz] and ``nominal`` labels.
     """
-    lo, hi = bands
-    if not (0 < lo <= hi):
+    lo, hi = validation.numbers_("third_octave_bands", "bands", bands, low=0.0, low_open=True, unit="Hz")
+    if not lo <= hi or hi > 1e5:
         raise ValueError(f"bands must be (low, high) nominal centres with 0 < low <= high, got {bands!r}")
     k_lo, k_hi = int(round(10 * np.log10(lo / 1000))), int(round(10 * np.log10(hi / 1000)))
     k = np.arange(k_lo, k_hi + 1)
@@ -64,7 +66,7 @@ def third_octave_bands(bands: tuple[float, float] = DEFAULT_BANDS) -> dict[str, 
 def padded_length(n: int, fs: float, resolution: float) -> int:
     """Record length (samples) after zero padding so that the bin spacing <= ``resolution`` [Hz];
     a record already long enough is not padded (padding would spread a periodic signal's bins)."""
-    need = int(np.ceil(fs / resolution))
+    need = validation.size("band analysis", "the zero-padded record (fs / band resolution)", np.ceil(fs / resolution))
     return n if n >= need else int(2 ** np.ceil(np.log2(need)))
 
 
@@ -89,7 +91,14 @@ def band_mean_squares(x: np.ndarray, fs: float, edges_lo, edges_hi, weighting: s
     return csum[idx_hi] - csum[idx_lo]
 
 
-def _check_bands(fs: float, table: dict) -> None:
+def _check_bands(fs: float, table: dict, n: int | None = None) -> None:
+    """The highest band below Nyquist, and (given ``n`` samples) a record at least one period
+    of the lowest band's centre long: a shorter record holds no information about that band."""
+    if table["upper"][-1] < fs / 2 and n is not None and n / fs < 1.0 / table["centre"][0]:
+        raise ValueError(
+            f"a record of {n / fs:.3g} s is shorter than one period of the lowest band "
+            f"({table['nominal'][0]:g} Hz); give bands=(low, high) with low >= {fs / n:.3g} Hz or a longer record"
+        )
     if table["upper"][-1] >= fs / 2:
         raise ValueError(
             f"sampling rate fs = {fs:g} Hz is too low for the band at {table['nominal'][-1]:g} Hz "
@@ -137,7 +146,8 @@ def band_levels(
     a0 = as_reference(reference)
     get_weighting(weighting)
     table = third_octave_bands(bands)
-    _check_bands(fs, table)
+    validation.choice("band_levels", "method", method, ("fft", "filter"))
+    _check_bands(fs, table, len(x))
     if method == "fft":
         width = table["upper"][0] - table["lower"][0]
         ms = band_mean_squares(x, fs, table["lower"], table["upper"], weighting, padded_length(len(x), fs, width / 4))

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import bridge_ffrf.validation as validation
+
 from ._checks import as_rate, as_reference, as_signal
 from .bands import DEFAULT_BANDS, band_levels, weighted_record
 from .weighting import get_weighting, weighting_sos  # noqa: F401  (re-exported for users)
@@ -42,17 +44,18 @@ def vibration_level(
     if time_constant is None:
         y = weighted_record(x, fs, weighting)
         return float(10 * np.log10(np.mean(y**2) / a0**2))
-    if not time_constant > 0:
-        raise ValueError(f"time_constant must be positive [s] or None, got {time_constant!r}")
+    validation.positive("vibration_level", "time_constant", time_constant, "s")
     y = weighted_record(x, fs, weighting, tail=5 * time_constant)
     return float(10 * np.log10(running_mean_square(y, fs, time_constant).max() / a0**2))
 
 
 def overall_level(levels_db) -> float:
     """OVL = 10 log10 sum 10^(VL_i / 10) [dB] (paper Eq. 13)."""
-    levels = np.asarray(levels_db, float)
-    if levels.size == 0 or np.any(np.isnan(levels)):
-        raise ValueError("levels_db must be a non-empty array without NaN")
+    levels = np.asarray(validation.array("overall_level", "levels_db", levels_db, shape=(None,), finite=False))
+    if levels.size == 0 or np.any(np.isnan(levels)) or np.any(levels == np.inf):
+        raise ValueError(
+            f"overall_level.levels_db must be a non-empty array of levels [dB] (-inf for an empty band), got {levels}"
+        )
     return float(10 * np.log10(np.sum(10 ** (levels / 10))))
 
 

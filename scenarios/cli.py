@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -61,12 +62,23 @@ def _cmd_road(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_scenario(path: Path):
+def _run_file(path: Path, run_name: str) -> dict:
+    """Run a user's Python file; an error in it becomes one ``ValueError`` naming the file and line."""
     import runpy
+    import traceback
 
-    if not path.exists():
-        raise ValueError(f"scenario file {path} does not exist")
-    namespace = runpy.run_path(str(path), run_name="vbi_scenario")
+    if not path.is_file():
+        raise ValueError(f"file {path} does not exist")
+    try:
+        return runpy.run_path(str(path), run_name=run_name)
+    except Exception as err:  # the user's script failed: say where, in one line
+        frames = [f for f in traceback.extract_tb(err.__traceback__) if Path(f.filename) == path]
+        at = f", line {frames[-1].lineno}" if frames else ""
+        raise ValueError(f"{path}{at}: {type(err).__name__}: {err}") from err
+
+
+def _load_scenario(path: Path):
+    namespace = _run_file(path, "vbi_scenario")
     if "scenario" not in namespace:
         raise ValueError(f"{path} must define a variable named 'scenario' (a scenarios.Scenario)")
     from .crossing import Scenario
@@ -157,16 +169,21 @@ def _cmd_convergence(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from .paper import StudySettings, run_study
+
+    settings = StudySettings(step_size=args.step, seed=args.seed, samples=args.samples, workers=args.workers)
+    run_study(args.out, settings, save_results=not args.no_results)
+    return 0
+
+
 def _cmd_sweep(args: argparse.Namespace) -> int:
     import json
-    import runpy
 
     from .sweep import SweepSpec, aggregate, sweep
     from .sweep.plots import write_metric_plots
 
-    if not args.spec.exists():
-        raise ValueError(f"sweep file {args.spec} does not exist")
-    ns = runpy.run_path(str(args.spec), run_name="vbi_sweep")
+    ns = _run_file(args.spec, "vbi_sweep")
     spec = ns.get("spec")
     if not isinstance(spec, SweepSpec):
         raise ValueError(f"{args.spec} must define 'spec', a scenarios.sweep.SweepSpec")
@@ -187,28 +204,46 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parser(prog: str, **kwargs) -> argparse.ArgumentParser:
+    """An option parser without prefix matching (a typo is an error, not another option)."""
+    return argparse.ArgumentParser(prog=prog, allow_abbrev=False, **kwargs)
+
+
+def _command(sub, name: str, description: str) -> argparse.ArgumentParser:
+    return sub.add_parser(name, allow_abbrev=False, help=description)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="vbi", description="Vehicle-bridge interaction on Exudyn.")
+    parser = _parser("vbi", description="Vehicle-bridge interaction on Exudyn.")
+    parser.add_argument("--debug", action="store_true", help="show the full traceback of an error")
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("modes", help="frequency table and mode-shape plots of the paper's bridges (Fig. 5)")
+    p = sub.add_parser(
+        "modes", allow_abbrev=False, help="frequency table and mode-shape plots of the paper's bridges (Fig. 5)"
+    )
     p.add_argument("--variant", action="append", choices=list(VARIANTS), help="default: all four")
     p.add_argument("--n-modes", type=int, default=120)
     p.add_argument("--full", action="store_true", help="solve the full model instead of Guyan-reduced")
     p.add_argument("--no-cache", action="store_true", help="neither read nor write the modal cache")
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "modes")
     p.set_defaults(func=_cmd_modes)
-    p = sub.add_parser("road", help="a road profile, its PSD against the target (Fig. 6), saved as CSV")
+    p = sub.add_parser(
+        "road", allow_abbrev=False, help="a road profile, its PSD against the target (Fig. 6), saved as CSV"
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--iso-class", choices=list("ABCDEFGH"), help="ISO 8608 class instead of the paper PSD")
     p.add_argument("--no-bumps", action="store_true", help="leave out the A1-joint bumps")
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "road")
     p.set_defaults(func=_cmd_road)
-    p = sub.add_parser("run", help="run a scenario file (a Python file defining `scenario`) and save its Result")
+    p = sub.add_parser(
+        "run", allow_abbrev=False, help="run a scenario file (a Python file defining `scenario`) and save its Result"
+    )
     p.add_argument("scenario", type=Path)
     p.add_argument("--engine", default="exudyn", help="engine name (exudyn or reference; default exudyn)")
     p.add_argument("--out", type=Path, help="default: vbi-output/<file stem>.npz")
     p.set_defaults(func=_cmd_run)
-    p = sub.add_parser("integrators", help="every integrator over a step ladder against a converged solution")
+    p = sub.add_parser(
+        "integrators", allow_abbrev=False, help="every integrator over a step ladder against a converged solution"
+    )
     p.add_argument("scenario", type=Path, nargs="?", help="scenario file; default: the paper crossing (ELASTO-WO)")
     p.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4])
     p.add_argument("--reference-step", type=float, default=1.25e-4)
@@ -220,12 +255,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "integrators")
     p.set_defaults(func=_cmd_integrators)
-    p = sub.add_parser("convergence", help="the paper crossing's metrics over step sizes and mode counts")
+    p = sub.add_parser(
+        "convergence", allow_abbrev=False, help="the paper crossing's metrics over step sizes and mode counts"
+    )
     p.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4])
     p.add_argument("--modes", type=int, nargs="+", default=[30, 60, 90, 120, 160, 200, 240])
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "convergence")
     p.set_defaults(func=_cmd_convergence)
-    p = sub.add_parser("sweep", help="a parameter sweep (a Python file defining `spec`), resumable")
+    p = _command(sub, "sweep", "a parameter sweep (a Python file defining `spec`), resumable")
     p.add_argument("spec", type=Path)
     p.add_argument("--store", type=Path, help="default: vbi-output/sweeps/<spec.name>")
     p.add_argument("--executor", choices=["process", "serial"], default="process")
@@ -233,22 +270,49 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", help="address of an existing Dask scheduler (runs the cases there)")
     p.add_argument("--no-results", action="store_true", help="store metrics only, not every Result")
     p.set_defaults(func=_cmd_sweep)
-    sub.add_parser("paper", help="the paper's eight-case study: tables, figures, comparison (vbi paper --help)")
+    p = _command(sub, "paper", "the paper's eight-case study: tables, figures and the comparison with the paper")
+    p.add_argument(
+        "--out", type=Path, default=Path("vbi-output") / "paper", help="output folder (default vbi-output/paper)"
+    )
+    p.add_argument(
+        "--samples", type=int, default=1, help="roughness samples per case, seeds seed .. seed+N-1 (default 1)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="first roughness seed (default 0)")
+    p.add_argument(
+        "--step", type=float, default=1e-3, help="time step [s] (default 0.001, converged: docs/convergence)"
+    )
+    p.add_argument(
+        "--workers", type=int, default=min(2, os.cpu_count() or 1), help="parallel processes (default: up to 2 cores)"
+    )
+    p.add_argument("--no-results", action="store_true", help="do not save every Result (.npz)")
+    p.set_defaults(func=_cmd_paper)
     return parser
+
+
+#: Errors reported in one line (the cause), without a traceback unless ``--debug``.
+REPORTED = (ValueError, TypeError, KeyError, OSError, RuntimeError)
+
+
+def report_errors(command: str, debug: bool, func, *args) -> int:
+    """Run ``func(*args)``; an error of ``REPORTED`` becomes one line on stderr and exit code 2."""
+    try:
+        return func(*args)
+    except REPORTED as err:
+        if debug:
+            raise
+        cause = err.args[0] if isinstance(err, KeyError) and err.args else err
+        named = isinstance(err, OSError) and err.filename and str(err.filename) not in str(err)
+        where = f" ({err.filename})" if named else ""
+        print(f"{command}: error: {type(err).__name__}: {cause}{where} (--debug shows the traceback)", file=sys.stderr)
+        return 2
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] == "paper":  # the study has its own parser (also `python -m scenarios.paper`)
-        from .paper.study import main as paper_main
-
-        return paper_main(argv[1:])
+    debug = "--debug" in argv  # accepted anywhere: vbi --debug run x.py, vbi run x.py --debug
+    argv = [a for a in argv if a != "--debug"]
     args = build_parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except ValueError as err:
-        print(f"vbi {args.command}: error: {err}", file=sys.stderr)
-        return 2
+    return report_errors(f"vbi {args.command}", debug, args.func, args)
 
 
 if __name__ == "__main__":

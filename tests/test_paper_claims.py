@@ -67,7 +67,7 @@ def test_vbi_paper_reproduces_the_committed_study(tmp_path):
     every summary metric to 1e-9 relative (the runs are deterministic: measured difference 0),
     and the same verdicts on the five conclusions."""
     out = tmp_path / "paper"
-    subprocess.run([sys.executable, "-m", "scenarios.paper", "--out", str(out), "--no-results"], check=True)
+    subprocess.run([sys.executable, "-m", "scenarios.cli", "paper", "--out", str(out), "--no-results"], check=True)
     committed = json.loads((ROOT / "docs" / "paper" / "study.json").read_text())
     fresh = json.loads((out / "study.json").read_text())
 

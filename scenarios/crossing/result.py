@@ -10,6 +10,12 @@ from typing import Any
 
 import numpy as np
 
+from bridge_ffrf.files import read_json_header, read_npz, write_npz_atomic
+
+#: What ``save`` writes into its header, and what ``load`` accepts.
+FILE_KIND = "vbi-result"
+FILE_VERSION = 1
+
 
 @dataclass(frozen=True, eq=False)
 class Result:
@@ -55,28 +61,41 @@ class Result:
         return 1.0 / float(np.median(np.diff(self.time)))
 
     def save(self, path: str | Path) -> Path:
-        """One ``.npz`` (channels as arrays, metadata and units as JSON), written atomically."""
+        """One ``.npz`` (channels as arrays, metadata and units as JSON), written atomically
+        (no partial file, even on a full disk). A path without extension gets ``.npz``; any other
+        extension is refused."""
         path = Path(path)
-        if path.suffix != ".npz":
+        if not path.suffix:
             path = path.with_suffix(".npz")
+        if path.suffix != ".npz":
+            raise ValueError(f"Result.save writes .npz files, got {path.name!r}")
         names = sorted(self.channels)
-        header = {"channels": names, "units": self.units, "metadata": self.metadata}
-        tmp = path.with_name(path.name + ".tmp.npz")
-        np.savez(
-            tmp,
+        header = {"kind": FILE_KIND, "version": FILE_VERSION, "channels": names, "units": self.units}
+        header["metadata"] = self.metadata
+        return write_npz_atomic(
+            path,
             header=np.array(json.dumps(header, default=_jsonable)),
             time=self.time,
             **{f"c{i}": self.channels[n] for i, n in enumerate(names)},
         )
-        tmp.replace(path)
-        return path
 
     @classmethod
     def load(cls, path: str | Path) -> Result:
-        with np.load(Path(path), allow_pickle=False) as d:
-            header = json.loads(str(d["header"]))
-            channels = {n: d[f"c{i}"] for i, n in enumerate(header["channels"])}
-            return cls(d["time"], channels, header["units"], header["metadata"])
+        """A result written by ``save``; ``ValueError`` naming the file if it is missing,
+        damaged, of another kind, or inconsistent (shapes, non-finite time)."""
+        data = read_npz("result", path, ("header", "time"))
+        header = read_json_header("result", path, data["header"], FILE_KIND, FILE_VERSION)
+        try:
+            names = header["channels"]
+            channels = {n: data[f"c{i}"] for i, n in enumerate(names)}
+            time = data["time"]
+            if time.ndim != 1 or not np.all(np.isfinite(time)) or np.any(np.diff(time) <= 0):
+                raise ValueError("time must be finite and increasing")
+            if set(header["units"]) != set(names):
+                raise ValueError("units do not match the channels")
+            return cls(time, channels, header["units"], header["metadata"])
+        except (KeyError, TypeError, ValueError) as err:
+            raise ValueError(f"result {path}: inconsistent content ({type(err).__name__}: {err})") from None
 
 
 def _jsonable(obj):

@@ -17,7 +17,7 @@ from .cases import (
 )
 from .claims import conclusions
 from .metrics import CONVERGING_METRICS, PAPER_METRICS, REQUIRED_OBSERVATIONS, case_metrics
-from .study import main, run_study
+from .study import run_study
 from .tables import SCALARS
 
 __all__ = [
@@ -34,7 +34,6 @@ __all__ = [
     "StudySettings",
     "case_metrics",
     "conclusions",
-    "main",
     "modal_bridge",
     "paper_crossing",
     "run_study",

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import bridge_ffrf.validation as validation
 from bridge_ffrf import paper_bridge, reduce_bridge
 from vehicles import paper_truck
 
@@ -75,10 +76,17 @@ class StudySettings:
     duration: float | None = None
 
     def __post_init__(self) -> None:
-        if self.samples < 1:
-            raise ValueError(f"samples must be >= 1, got {self.samples!r}")
-        if not self.step_size > 0:
-            raise ValueError(f"step_size must be positive, got {self.step_size!r}")
+        owner = "StudySettings"
+        validation.positive(owner, "step_size", self.step_size, "s")
+        validation.positive(owner, "cutoff_hz", self.cutoff_hz, "Hz")
+        validation.seed(owner, "seed", self.seed)
+        validation.integer(owner, "samples", self.samples, low=1, high=10_000)
+        validation.positive(owner, "speed", self.speed, "m/s")
+        validation.number(owner, "lateral_position", self.lateral_position, unit="m")
+        validation.integer(owner, "max_modes", self.max_modes, low=1)
+        validation.integer(owner, "workers", self.workers, low=1, high=256)
+        if self.duration is not None:
+            validation.positive(owner, "duration", self.duration, "s")
 
 
 #: The shortened study of the regression test: modes up to 30 Hz, 2 ms steps, the first 2.5 s.

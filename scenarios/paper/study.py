@@ -1,15 +1,12 @@
 """The paper's study end to end: every case (x samples) in parallel, then tables, figures and
 the comparison with the paper's numbers and conclusions.
 
-``vbi paper [--out DIR] [--samples N]`` or ``python -m scenarios.paper``.
+``vbi paper [--out DIR] [--samples N]`` (options in ``scenarios.cli``), or ``run_study(out, settings)``.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
-import os
-import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -101,30 +98,3 @@ def _aggregate(samples: list[dict]) -> dict:
         out["ovl_along"] = np.mean([s["ovl_along"] for s in samples], axis=0).tolist()
     out["samples"] = len(samples)
     return out
-
-
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="vbi paper", description="the paper's eight-case study end to end")
-    parser.add_argument(
-        "--out", type=Path, default=Path("vbi-output") / "paper", help="output folder (default: vbi-output/paper)"
-    )
-    parser.add_argument("--samples", type=int, default=1, help="roughness samples per case (seeds seed .. seed+N-1)")
-    parser.add_argument("--seed", type=int, default=0, help="first roughness seed (default 0)")
-    parser.add_argument(
-        "--step",
-        type=float,
-        default=StudySettings.step_size,
-        help="time step [s] (default 0.001, converged: docs/convergence)",
-    )
-    parser.add_argument(
-        "--workers", type=int, default=min(2, os.cpu_count() or 1), help="parallel processes (default: up to 2 cores)"
-    )
-    parser.add_argument("--no-results", action="store_true", help="do not save every Result (.npz)")
-    args = parser.parse_args(argv)
-    try:
-        settings = StudySettings(step_size=args.step, seed=args.seed, samples=args.samples, workers=args.workers)
-        run_study(args.out, settings, save_results=not args.no_results)
-    except ValueError as err:
-        print(f"vbi paper: error: {err}", file=sys.stderr)
-        return 2
-    return 0

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 
-
 #: A profile whose mean elevation is further than this from zero is warned about [m]: the
 #: vehicles start in equilibrium at elevation zero, so the offset would load them at once.
 DATUM_WARNING = 0.05

@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+import bridge_ffrf.validation as validation
+
 
 def aggregate(
     records: Mapping[str, dict],
@@ -15,7 +17,24 @@ def aggregate(
     thresholds: Mapping[str, float] | None = None,
 ) -> dict:
     """Per value of parameter ``by`` (or over all cases): n, mean, std, percentiles and, for
-    metrics in ``thresholds``, the exceedance probability P(metric > threshold)."""
+    metrics in ``thresholds``, the exceedance probability P(metric > threshold).
+
+    ``by`` must be a parameter of the records and every key of ``thresholds`` one of their
+    metrics (``ValueError`` naming it otherwise)."""
+    if not records:
+        raise ValueError("aggregate: no records (has the sweep run?)")
+    params = set().union(*(rec["params"] for rec in records.values()))
+    metrics = set().union(*(rec["metrics"] for rec in records.values()))
+    if by is not None and by not in params:
+        raise ValueError(f"aggregate: by={by!r} is not a parameter of these records; parameters: {sorted(params)}")
+    unknown = sorted(set(thresholds or {}) - metrics)
+    if unknown:
+        raise ValueError(f"aggregate: thresholds name unknown metrics {unknown}; metrics: {sorted(metrics)}")
+    for m, value in (thresholds or {}).items():
+        validation.number("aggregate", f"thresholds[{m!r}]", value)
+    ranks = validation.numbers_("aggregate", "percentiles", percentiles, low=0.0)
+    if any(q > 100 for q in ranks):
+        raise ValueError(f"aggregate.percentiles must lie in [0, 100], got {percentiles!r}")
     groups: dict[Any, list[dict]] = {}
     for rec in records.values():
         key = rec["params"].get(by) if by else "all"

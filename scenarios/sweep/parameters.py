@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import bridge_ffrf.validation as validation
+
 from ..crossing import Scenario
 from ..road import Road
 
@@ -62,6 +64,23 @@ def apply_parameter(sc: Scenario, name: str, value) -> Scenario:
     return PARAMETERS[name](sc, value)
 
 
+#: How each parameter's values are checked before any case runs (value, where) -> value.
+VALUE_CHECKS = {
+    "speed": lambda x, where: validation.positive("", where, x, "m/s"),
+    "lateral_position": lambda x, where: validation.number("", where, x, unit="m"),
+    "road_seed": lambda x, where: validation.seed("", where, x),
+    "step_size": lambda x, where: validation.positive("", where, x, "s"),
+    "tail": lambda x, where: validation.nonnegative("", where, x, "s"),
+}
+
+
+def check_value(name: str, value, where: str):
+    """A parameter value checked for its type and range (``vehicle.<field>``: a number)."""
+    if name.startswith("vehicle."):
+        return validation.number("", where, value)
+    return VALUE_CHECKS[name](value, where)
+
+
 def check_parameter(base: Scenario, name: str) -> None:
     """``ValueError`` naming the parameter if ``base`` cannot take it."""
     if name.startswith("vehicle."):
@@ -70,5 +89,5 @@ def check_parameter(base: Scenario, name: str) -> None:
             if fname not in {f.name for f in dataclasses.fields(p.vehicle)}:
                 raise ValueError(f"unknown parameter {name!r}: {type(p.vehicle).__name__} has no field {fname!r}")
         return
-    if name not in PARAMETERS:
+    if not isinstance(name, str) or name not in PARAMETERS:
         raise ValueError(f"unknown parameter {name!r}; valid: {sorted(PARAMETERS)} or 'vehicle.<field>'")

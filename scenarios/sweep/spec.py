@@ -7,18 +7,19 @@ import dataclasses
 import hashlib
 import itertools
 import json
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+import bridge_ffrf.validation as validation
+
 from ..crossing import Scenario
 from ..crossing.channels import describe_pass
 from ..engines import get_engine
 from ..studies.metrics import check_metric
-from .parameters import INTEGER_PARAMETERS, apply_parameter, check_parameter
+from .parameters import INTEGER_PARAMETERS, apply_parameter, check_parameter, check_value
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,29 +56,42 @@ class SweepSpec:
 
     def __post_init__(self) -> None:
         if not isinstance(self.base, Scenario):
-            raise ValueError(f"SweepSpec.base must be a Scenario, got {type(self.base).__name__}")
-        if not (isinstance(self.seed, (int, np.integer)) and not isinstance(self.seed, bool) and self.seed >= 0):
-            raise ValueError(f"SweepSpec.seed must be a non-negative integer, got {self.seed!r}")
-        if not (isinstance(self.n_random, int) and self.n_random >= 0):
-            raise ValueError(f"SweepSpec.n_random must be a non-negative integer, got {self.n_random!r}")
+            raise TypeError(f"SweepSpec.base must be a Scenario, got {type(self.base).__name__}")
+        validation.seed("SweepSpec", "seed", self.seed)
+        validation.integer("SweepSpec", "n_random", self.n_random, low=0, high=1_000_000)
+        validation.text("SweepSpec", "name", self.name, forbid="/\\")
+        for field_name in ("grid", "random"):
+            if not isinstance(getattr(self, field_name), Mapping):
+                raise TypeError(
+                    f"SweepSpec.{field_name} must be a mapping parameter -> values, got {getattr(self, field_name)!r}"
+                )
         if bool(self.random) != (self.n_random > 0):
             raise ValueError("SweepSpec.random and n_random go together: give both or neither")
+        grid = {}
         for name, values in self.grid.items():
             check_parameter(self.base, name)
-            if len(list(values)) == 0:
+            values = validation.sequence("SweepSpec", f"grid[{name!r}]", values)
+            if not values:
                 raise ValueError(f"SweepSpec.grid[{name!r}] is an empty range")
+            grid[name] = [check_value(name, x, f"SweepSpec.grid[{name!r}][{i}]") for i, x in enumerate(values)]
+        random = {}
         for name, bounds in self.random.items():
             check_parameter(self.base, name)
-            if len(bounds) != 2 or not all(math.isfinite(b) for b in bounds) or not bounds[0] < bounds[1]:
+            bounds = validation.numbers_("SweepSpec", f"random[{name!r}]", bounds)
+            if len(bounds) != 2 or not bounds[0] < bounds[1]:
                 raise ValueError(f"SweepSpec.random[{name!r}] must be (low, high) with low < high, got {bounds!r}")
-        if not self.metrics:
+            for i, b in enumerate(bounds):
+                check_value(name, int(b) if name in INTEGER_PARAMETERS else b, f"SweepSpec.random[{name!r}][{i}]")
+            random[name] = bounds
+        metrics = validation.sequence("SweepSpec", "metrics", self.metrics, kind=str)
+        if not metrics:
             raise ValueError("SweepSpec.metrics must name at least one metric")
-        for m in self.metrics:
+        for m in metrics:
             check_metric(m, self.base)
         object.__setattr__(self, "options", get_engine(self.engine).resolve_options(self.options))
-        object.__setattr__(self, "grid", {k: list(v) for k, v in self.grid.items()})
-        object.__setattr__(self, "random", {k: tuple(v) for k, v in self.random.items()})
-        object.__setattr__(self, "metrics", tuple(self.metrics))
+        object.__setattr__(self, "grid", grid)
+        object.__setattr__(self, "random", random)
+        object.__setattr__(self, "metrics", metrics)
 
     def cases(self) -> list[tuple[str, dict[str, Any]]]:
         """(case id, parameters) of every case, in a fixed order."""

@@ -10,22 +10,22 @@ would be read as one, and a restarted sweep runs only the missing cases.
 from __future__ import annotations
 
 import json
-import os
 import platform
+import warnings
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numpy as np
 import scipy
 
+from bridge_ffrf.files import write_text_atomic
+
 from .spec import SweepSpec
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    """Write ``text`` to ``path`` atomically (``bridge_ffrf.files``: unique temporary name, rename)."""
+    write_text_atomic(path, text)
 
 
 def _versions() -> dict[str, str]:
@@ -43,8 +43,13 @@ def prepare_store(spec: SweepSpec, store: Path) -> list[tuple[str, dict]]:
     manifest = store / "manifest.json"
     cases = spec.cases()
     if manifest.exists():
-        old = json.loads(manifest.read_text())
-        if old.get("fingerprint") != spec.fingerprint():
+        try:
+            old = json.loads(manifest.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError) as err:
+            raise ValueError(
+                f"{manifest}: damaged manifest ({err}); it describes the store, so use a new store"
+            ) from None
+        if not isinstance(old, dict) or old.get("fingerprint") != spec.fingerprint():
             raise ValueError(f"{store} holds a different sweep (fingerprint {old.get('fingerprint')}); use a new store")
     else:
         body = {
@@ -58,6 +63,22 @@ def prepare_store(spec: SweepSpec, store: Path) -> list[tuple[str, dict]]:
 
 
 def load_records(store: str | Path) -> dict[str, dict]:
-    """Every complete case of a store (temporary files are never read)."""
+    """Every complete case of a store. Temporary files are never read; a damaged record (a
+    truncated or garbled ``.json``) is warned about and left out, so a resumed sweep runs that
+    case again."""
     folder = Path(store) / "cases"
-    return {p.stem: json.loads(p.read_text()) for p in sorted(folder.glob("*.json")) if not p.name.startswith(".")}
+    records = {}
+    for p in sorted(folder.glob("*.json")):
+        if p.name.startswith("."):
+            continue
+        try:
+            record = json.loads(p.read_text())
+            if not (
+                isinstance(record, dict) and record.get("id") == p.stem and isinstance(record.get("metrics"), dict)
+            ):
+                raise ValueError("not a case record")
+        except (json.JSONDecodeError, UnicodeDecodeError, ValueError) as err:
+            warnings.warn(f"sweep store: damaged record {p} ({err}); the case counts as not run", stacklevel=2)
+            continue
+        records[p.stem] = record
+    return records
