@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import validation
 from .assumptions import GRAVITY, NAMED_POINTS, PAPER_ASSUMPTIONS, PaperBridgeAssumptions
 from .model import BridgeModel
 from .parts import FIXED, FREE, BeamSection, Material, ShellSection, Support
@@ -71,10 +72,10 @@ def paper_bridge(
         one-node sets ``"V1"``, ``"V2"``; bearings ``"A1_G1"``, ``"A1_G2"``, ``"P1_G1"``,
         ... ; node sets ``"deck"``, ``"girder_G1"``, ``"girder_G2"``, ``"centreline"``.
     """
-    if bearings not in BEARINGS:
-        raise ValueError(f"bearings must be one of {BEARINGS}, got {bearings!r}")
-    if section not in SECTIONS:
-        raise ValueError(f"section must be one of {SECTIONS}, got {section!r}")
+    validation.choice("paper_bridge", "bearings", bearings, BEARINGS)
+    validation.choice("paper_bridge", "section", section, SECTIONS)
+    if not isinstance(assumptions, PaperBridgeAssumptions):
+        raise TypeError(f"paper_bridge.assumptions must be a PaperBridgeAssumptions, got {type(assumptions).__name__}")
     a = assumptions
     ys = np.asarray(a.deck_y, float)
     if len(ys) != 7 or not np.all(np.diff(ys) > 0) or not np.isclose(ys[-1] - ys[0], WIDTH):

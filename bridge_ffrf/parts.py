@@ -33,10 +33,8 @@ class Material:
 
     def __post_init__(self) -> None:
         _positive("Material", "E", self.E)
-        if not -1.0 < self.nu < 0.5:
-            raise ValueError(f"Material.nu must lie in (-1, 0.5), got {self.nu!r}")
-        if not (math.isfinite(self.density) and self.density >= 0):
-            raise ValueError(f"Material.density must be >= 0, got {self.density!r}")
+        validation.number("Material", "nu", self.nu, low=-1.0, high=0.5, low_open=True, high_open=True)
+        validation.nonnegative("Material", "density", self.density, "kg/m^3")
 
     @property
     def G(self) -> float:
@@ -108,6 +106,8 @@ class Support:
     rz: float | str = FREE
 
     def __post_init__(self) -> None:
+        validation.text("Support", "name", self.name)
+        validation.integer("Support", "node", self.node, low=0)
         for axis in AXES:
             value = getattr(self, axis)
             if isinstance(value, str):
@@ -115,9 +115,15 @@ class Support:
                     raise ValueError(
                         f"Support {self.name!r}: {axis} must be a stiffness [N/m], 'fixed' or 'free', got {value!r}"
                     )
+            elif not validation.is_number(value):
+                raise TypeError(f"Support {self.name!r}.{axis} must be a stiffness, 'fixed' or 'free', got {value!r}")
             elif not (math.isfinite(value) and value > 0):
-                raise ValueError(f"Support {self.name!r}: stiffness {axis} must be positive, got {value!r}")
-        object.__setattr__(self, "offset", tuple(float(v) for v in self.offset))
+                unit = "N/m" if axis in "xyz" else "N m/rad"
+                raise ValueError(f"Support {self.name!r}: stiffness {axis} must be positive, got {value!r} [{unit}]")
+        offset = validation.numbers_("Support", "offset", self.offset, unit="m")
+        if len(offset) != 3:
+            raise ValueError(f"Support.offset must be (dx, dy, dz) [m], got {self.offset!r}")
+        object.__setattr__(self, "offset", offset)
 
     def kind(self, dof: int) -> float | str:
         """The support condition of DOF 0..5 (x, y, z, rx, ry, rz)."""

@@ -152,6 +152,8 @@ def array(
 ) -> np.ndarray:
     """A float array of ``shape`` (``None`` entries are free), finite unless told otherwise."""
     where = _where(owner, field)
+    if isinstance(value, (str, bytes, dict)) or value is None:
+        raise TypeError(f"{where} must be an array of numbers, got {type(value).__name__} {value!r:.60}")
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as err:

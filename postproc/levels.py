@@ -69,7 +69,5 @@ def overall_level_along(
 ) -> np.ndarray:
     """OVL [dB] of each record in ``records`` (n_points, n_samples), e.g. the deck nodes
     along the span (paper Fig. 11)."""
-    arr = np.asarray(records, float)
-    if arr.ndim != 2:
-        raise ValueError(f"records must have shape (n_points, n_samples), got {arr.shape}")
+    arr = validation.array("overall_level_along", "records", records, shape=(None, None))
     return np.array([overall_level(band_levels(r, fs, weighting, reference, bands, method)[1]) for r in arr])

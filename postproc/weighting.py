@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
+import bridge_ffrf.validation as validation
+
 _INF = math.inf
 
 
@@ -152,7 +154,7 @@ def get_weighting(name: str) -> Weighting:
 def frequency_response(name: str, f) -> np.ndarray:
     """Complex response H(j 2 pi f) of a weighting at frequencies f [Hz]."""
     z, p, k = get_weighting(name).zpk()
-    s = 2j * np.pi * np.asarray(f, float)
+    s = 2j * np.pi * validation.array("weighting", "f", f, finite=True)
     num = np.prod(s[..., None] - z, axis=-1) if len(z) else np.ones_like(s)
     den = np.prod(s[..., None] - p, axis=-1) if len(p) else np.ones_like(s)
     return k * num / den
@@ -169,8 +171,7 @@ def weighting_sos(name: str, fs: float) -> np.ndarray:
     Warping moves the response by f -> (fs/pi) tan(pi f / fs): below fs/20 (a 0.8 % shift)
     the gain error is under 0.1 dB for these curves; at fs/16 it reaches 0.11 dB.
     """
-    if not (math.isfinite(fs) and fs > 0):
-        raise ValueError(f"fs must be a positive sampling rate [Hz], got {fs!r}")
+    fs = validation.positive("weighting_sos", "fs", fs, "Hz")
     w = get_weighting(name)
     if math.isfinite(w.f2) and w.f2 >= fs / 2:
         raise ValueError(f"fs = {fs} Hz is too low for weighting {name!r} (band limit {w.f2} Hz needs fs > {2 * w.f2})")

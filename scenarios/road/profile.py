@@ -25,6 +25,11 @@ from .psd import DEFAULT_BAND, DEFAULT_COMPONENTS, TRACKS
 from .psd import psd as make_psd
 from .synthesis import sample_components, synthesize_grid
 
+#: Largest road grid [points]: 200 km at the default 2 cm (the paper's road has 15,601 points).
+MAX_GRID_POINTS = 10_000_000
+#: Largest synthesis (grid points x components): about 2-3 s on one core here, 64 times the
+#: paper's road (15,601 points x 2000 components).
+MAX_SYNTHESIS = 2_000_000_000
 PAPER_TREAD = 1.86  # [m] Table 3: distance between the wheel tracks
 
 
@@ -178,8 +183,9 @@ class Road:
             seed = validation.seed("Road.random", "seed", seed)
         rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
         n = int(round(length / step)) + 1
-        # the synthesis holds (block x components) tables; the grid itself is n floats per track
-        validation.size("Road.random", "the road grid (length / step)", n)
+        validation.size("Road.random", "the road grid (length / step)", n, MAX_GRID_POINTS)
+        # the synthesis costs (grid points x components) multiply-adds per track
+        validation.size("Road.random", "the synthesis (grid points x n_components)", n * n_components, MAX_SYNTHESIS)
         nyquist = 0.5 / step
         if band[1] > nyquist:
             raise ValueError(f"band upper limit {band[1]} c/m exceeds the grid's Nyquist {nyquist:g} c/m")
@@ -223,7 +229,9 @@ class Road:
         """A perfectly smooth road (bumps optional)."""
         start, length, step = _grid("Road.smooth", start, length, step)
         bumps = validation.sequence("Road.smooth", "bumps", bumps, kind=Bump)
-        n = validation.size("Road.smooth", "the road grid (length / step)", int(round(length / step)) + 1)
+        n = validation.size(
+            "Road.smooth", "the road grid (length / step)", int(round(length / step)) + 1, MAX_GRID_POINTS
+        )
         zero = np.zeros((2, n))
         return cls(float(start), float(step), zero, zero, tuple(bumps), {"generator": "smooth"})
 
