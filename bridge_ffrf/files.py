@@ -22,12 +22,13 @@ def _temporary(path: Path) -> Path:
     return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
 
 
-def write_text_atomic(path, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (see the module docstring)."""
+def _write_atomic(path, write) -> Path:
+    """Call ``write(tmp)`` on a unique temporary file beside ``path``, then rename it over
+    ``path``; on any failure remove the temporary file (an ``OSError`` names ``path``)."""
     path = Path(path)
     tmp = _temporary(path)
     try:
-        tmp.write_text(text)
+        write(tmp)
         os.replace(tmp, path)
     except OSError as err:
         tmp.unlink(missing_ok=True)
@@ -36,23 +37,21 @@ def write_text_atomic(path, text: str) -> Path:
         tmp.unlink(missing_ok=True)
         raise
     return path
+
+
+def write_text_atomic(path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically (see the module docstring)."""
+    return _write_atomic(path, lambda tmp: tmp.write_text(text))
 
 
 def write_npz_atomic(path, **arrays) -> Path:
     """``numpy.savez`` to ``path`` atomically (see the module docstring)."""
-    path = Path(path)
-    tmp = _temporary(path)
-    try:
+
+    def write(tmp: Path) -> None:
         with open(tmp, "wb") as fh:
             np.savez(fh, **arrays)
-        os.replace(tmp, path)
-    except OSError as err:
-        tmp.unlink(missing_ok=True)
-        raise type(err)(err.errno, err.strerror or str(err), str(path)) from None
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
+
+    return _write_atomic(path, write)
 
 
 def read_npz(what: str, path, required: Iterable[str]) -> dict[str, np.ndarray]:

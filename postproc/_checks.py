@@ -8,20 +8,10 @@ import bridge_ffrf.validation as validation
 
 
 def as_signal(values, name: str = "signal") -> np.ndarray:
-    """A 1-D float array with at least two finite samples, or ValueError naming the problem."""
-    if isinstance(values, (str, bytes, dict)) or values is None:
-        raise TypeError(f"{name} must be an array of numbers, got {type(values).__name__}")
-    try:
-        x = np.asarray(values, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise TypeError(f"{name} must be an array of numbers: {err}") from None
-    if x.ndim != 1:
-        raise ValueError(f"{name} must be one-dimensional, got shape {x.shape}")
+    """A 1-D float array with at least two finite samples, or an error naming the problem."""
+    x = validation.array("", name, values, shape=(None,))
     if x.size < 2:
         raise ValueError(f"{name} is empty or has a single sample (length {x.size})")
-    if not np.all(np.isfinite(x)):
-        bad = int(np.argmax(~np.isfinite(x)))
-        raise ValueError(f"{name} has non-finite values (first at index {bad}: {x[bad]})")
     return x
 
 

@@ -98,7 +98,7 @@ def test_an_engine_refuses_options_that_are_not_its_own(paper_modal):
         run(sc, engine="numpy")
     with pytest.raises(ValueError, match="ReferenceOptions.tolerance"):
         ReferenceOptions(tolerance=2.0)
-    with pytest.raises(ValueError, match="ExudynOptions.newton_tolerance"):
+    with pytest.raises(TypeError, match="ExudynOptions.newton_tolerance"):
         ExudynOptions(newton_tolerance=True)
 
 

@@ -7,12 +7,12 @@ The only module of ``scenarios`` that imports Exudyn.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time as _time
 from dataclasses import dataclass
 
 import numpy as np
 
+import bridge_ffrf.validation as validation
 from bridge_ffrf.exudyn_body import FORMS, add_modal_bridge
 from vehicles.model import NODE_COORDINATE
 
@@ -47,9 +47,9 @@ class ExudynOptions:
 
     def __post_init__(self) -> None:
         get_integrator(self.integrator)
-        tol = self.newton_tolerance
-        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and 0 < tol < 1):
-            raise ValueError(f"ExudynOptions.newton_tolerance must lie in (0, 1), got {tol!r}")
+        validation.number(
+            "ExudynOptions", "newton_tolerance", self.newton_tolerance, low=0.0, high=1.0, low_open=True, high_open=True
+        )
         if self.bridge_form not in FORMS:
             raise ValueError(f"ExudynOptions.bridge_form must be one of {FORMS}, got {self.bridge_form!r}")
 

@@ -14,12 +14,13 @@ paper uses 1e-3). One iteration costs O(modes x wheels).
 from __future__ import annotations
 
 import dataclasses
-import math
 import time as _time
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+
+import bridge_ffrf.validation as validation
 
 from ..crossing import Result, RunRecord, Scenario, SolverError, States, linear_body_states, make_result, prepare
 from .contract import Engine
@@ -45,12 +46,10 @@ class ReferenceOptions:
     max_iterations: int = 100
 
     def __post_init__(self) -> None:
-        tol = self.tolerance
-        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and 0 < tol < 1):
-            raise ValueError(f"ReferenceOptions.tolerance must lie in (0, 1), got {tol!r}")
-        n = self.max_iterations
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise ValueError(f"ReferenceOptions.max_iterations must be a positive integer, got {n!r}")
+        validation.number(
+            "ReferenceOptions", "tolerance", self.tolerance, low=0.0, high=1.0, low_open=True, high_open=True
+        )
+        validation.integer("ReferenceOptions", "max_iterations", self.max_iterations, low=1, high=10_000)
 
 
 class ReferenceEngine(Engine):
