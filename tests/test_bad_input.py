@@ -240,6 +240,13 @@ def test_a_coarse_step_for_the_modes_kept_is_warned(beam):
         run(scenario(beam, step_size=0.01, passes=[VehiclePass(CAR, 1.0, name="car")], duration=2.0))
 
 
+def test_a_vehicle_too_stiff_for_the_step_is_named(beam):
+    # 1e12 N/m under 2 t: a 3.6 kHz bounce, far above the 500 Hz Nyquist frequency of 1 ms steps
+    stiff = VehiclePass(SprungMass(mass=2e3, stiffness=1e12), 15.0, name="stiff")
+    with pytest.warns(UserWarning, match=r"'stiff': the vehicle's highest natural frequency \(3559 Hz\)"):
+        run(scenario(beam, passes=[stiff]))  # Newmark is stable, but the bounce is not resolved
+
+
 def test_a_road_profile_far_from_datum_is_warned(tmp_path):
     path = tmp_path / "high.csv"
     path.write_text("x,left,right\n" + "".join(f"{x},5.0,5.0\n" for x in range(-10, 60)))

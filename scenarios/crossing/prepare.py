@@ -94,6 +94,15 @@ def prepare(scenario: Scenario, layout: str) -> Prepared:
             "or fewer modes",
             stacklevel=3,
         )
+    for p in scenario.passes:  # the vehicles' own frequencies, on rigid ground, against the step
+        f_vehicle = p.vehicle.model().natural_frequencies_hz()
+        if f_vehicle.size and f_vehicle.max() > 0.5 / h:
+            warnings.warn(
+                f"VehiclePass {p.name!r}: the vehicle's highest natural frequency ({f_vehicle.max():.4g} Hz) is "
+                f"above the Nyquist frequency of step_size {h:g} s ({0.5 / h:.4g} Hz); check its masses and "
+                f"stiffnesses, or use step_size <= {0.5 / f_vehicle.max():.3g} s",
+                stacklevel=3,
+            )
     wheels = build_wheels(scenario, deck, layout)
     check_road(scenario.road, wheels, n_steps * h)
     tables = ContactTables(scenario.bridge, scenario.road, wheels, h, n_steps, deck)

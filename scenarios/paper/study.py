@@ -14,9 +14,10 @@ from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ..engines import run
-from .cases import BEARINGS, CASES, SECTIONS, StudySettings, modal_bridge, scenario
+from .cases import CASES, VARIANTS, StudySettings, modal_bridge, scenario
 from .metrics import FIGURE_WHEEL, case_metrics
 from .tables import SCALARS, write_comparison, write_summary
 
@@ -24,7 +25,21 @@ from .tables import SCALARS, write_comparison, write_summary
 SERIES = (FIGURE_WHEEL, "Node11.acceleration", "Node74.acceleration", "V1.acceleration", "V2.acceleration")
 
 
+def _reduce(variant: str, settings: StudySettings) -> str:
+    """Reduce one bridge variant into the modal cache (in a worker, BLAS on one thread)."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        modal_bridge(variant, settings)
+    return variant
+
+
 def _run_one(case: str, settings: StudySettings, seed: int, results_dir: str | None) -> tuple[str, int, dict, dict]:
+    """One crossing in a worker. BLAS runs on one thread: two workers share two cores, and
+    OpenBLAS's own threads would only oversubscribe them."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _crossing(case, settings, seed, results_dir)
+
+
+def _crossing(case: str, settings: StudySettings, seed: int, results_dir: str | None) -> tuple[str, int, dict, dict]:
     sc = scenario(case, settings, seed)
     r = run(sc)
     if results_dir:
@@ -53,17 +68,14 @@ def run_study(
     if save_results:
         results_dir.mkdir(exist_ok=True)
     t0 = time.perf_counter()
-    for bearing in BEARINGS:  # reduce the four bridges once (cached on disk for the workers)
-        for section in SECTIONS:
-            modal_bridge(f"{bearing}-{section}", settings)
-    progress(
-        f"bridges ready ({time.perf_counter() - t0:.1f} s); running {len(CASES) * settings.samples} crossings "
-        f"on {settings.workers} workers"
-    )
     jobs = [(c, settings.seed + k) for k in range(settings.samples) for c in CASES]
     per_case: dict[str, list[dict]] = {c: [] for c in CASES}
     series: dict[str, dict] = {}
     with ProcessPoolExecutor(max_workers=settings.workers) as pool:
+        # the four bridges are reduced once, in parallel, into the modal cache the crossings read
+        for fut in as_completed([pool.submit(_reduce, v, settings) for v in VARIANTS]):
+            progress(f"bridge {fut.result()} ready ({time.perf_counter() - t0:.1f} s)")
+        progress(f"running {len(jobs)} crossings on {settings.workers} workers")
         futures = [pool.submit(_run_one, c, settings, s, str(results_dir) if save_results else None) for c, s in jobs]
         for i, fut in enumerate(as_completed(futures), 1):
             case, seed, m, keep = fut.result()
