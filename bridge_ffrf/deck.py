@@ -49,6 +49,16 @@ class DeckRows:
         return np.asarray(W @ flat), np.asarray(dW @ flat)
 
 
+def deck_x_range(modal: ModalBridge) -> tuple[float, float]:
+    """The deck's extent along x [m] (the first and last deck node), without building the
+    interpolation: the entry ends of the two driving directions."""
+    nodes = np.unique(modal.deck_shells) if len(modal.deck_shells) else np.asarray(modal.deck_line, int)
+    if len(nodes) < 2:
+        raise ValueError("the bridge has neither deck shells nor a deck line")
+    x = np.asarray(modal.node_xyz)[nodes, 0]
+    return float(x.min()), float(x.max())
+
+
 class DeckInterpolator:
     """Shape functions of a ``ModalBridge``'s deck (see the module docstring)."""
 

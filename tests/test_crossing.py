@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from bridge_ffrf import beam_bridge, reduce_bridge
-from scenarios import ExudynOptions, Result, Road, Scenario, SolverError, VehiclePass, run
+from scenarios import Bump, ExudynOptions, Result, Road, Scenario, SolverError, VehiclePass, run
 from vehicles import MovingForce, SprungMass, paper_truck
 
 EI, MASS, L = 1e10, 1e4, 30.0
@@ -272,3 +272,72 @@ def test_result_leaves_the_callers_data_alone():
     assert isinstance(r["a.load"], np.ndarray) and not r["a.load"].flags.writeable
     r.metadata["extra"] = 1
     assert "extra" not in metadata
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+def test_direction_minus_one_crosses_and_mirrors_direction_plus_one(engine):
+    """On a symmetric two-span bridge with symmetric bumps, driving A2 -> A1 mirrors driving
+    A1 -> A2: the same duration, span 2 responds as span 1 did, A2 reacts as A1 did."""
+    modal = reduce_bridge(beam_bridge([20.0, 20.0], EI, MASS, 10), n_modes=8, cache=False)
+    bumps = [Bump(position=-0.3, height=0.01, length=0.6), Bump(position=39.7, height=0.01, length=0.6)]
+    road = Road.smooth(start=-30.0, length=100.0, bumps=bumps)
+    car = SprungMass(mass=3e3, stiffness=3e6, damping=2e4)
+    runs = {
+        d: run(
+            Scenario(
+                bridge=modal,
+                road=road,
+                passes=[VehiclePass(car, speed=20.0, direction=d, name="car")],
+                observe=["span1_mid", "span2_mid"],
+            ),
+            engine=engine,
+        )
+        for d in (1, -1)
+    }
+    fwd, back = runs[1], runs[-1]
+    assert len(back.time) == len(fwd.time) and back.time[-1] == fwd.time[-1]
+    assert back.metadata["passes"][0]["start_position"] == pytest.approx(40.0 + 0.5 * 20.0)
+    # round-off: the same equations with the coordinates mirrored (measured ~1e-12 of the peaks)
+    for a, b in (("span1_mid.displacement", "span2_mid.displacement"), ("support0.reaction", "support2.reaction")):
+        np.testing.assert_allclose(back[b], fwd[a], atol=1e-9 * np.abs(fwd[a]).max(), err_msg=a)
+    np.testing.assert_allclose(back["car.wheel.load"], fwd["car.wheel.load"], rtol=1e-9)
+    assert np.abs(back["span2_mid.displacement"]).max() > 1e-4  # it did cross the bridge
+
+
+def test_lift_off_is_reported_and_the_contact_channel_says_when(paper_modal):
+    """A 0.10 m haversine bump at 100 km/h throws the truck's wheels off the road."""
+    from scenarios.studies import evaluate
+
+    bump = Bump(position=10.0, height=0.10, length=0.78, track="left")
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.smooth(bumps=[bump]),
+        duration=1.5,
+        passes=[VehiclePass(paper_truck(), speed=100 / 3.6, lateral_position=-1.5, name="truck")],
+    )
+    with pytest.warns(UserWarning, match=r"tyres lost contact .*truck\.axle1_left first at t = \d\.\d+ s, airborne"):
+        r = run(sc)
+    load, contact = r["truck.axle1_left.load"], r["truck.axle1_left.contact"]
+    assert set(np.unique(contact)) == {0.0, 1.0}
+    np.testing.assert_array_equal(contact == 0.0, load == 0.0)  # airborne exactly when it carries nothing
+    first = r.time[np.argmax(contact == 0.0)]
+    reach = (10.0 - r.metadata["passes"][0]["start_position"]) / (100 / 3.6)  # front axle at the bump
+    assert reach < first < reach + 0.2
+    share = evaluate(r, ["airborne:truck.axle1_left.contact"])["airborne:truck.axle1_left.contact"]
+    assert share == pytest.approx(np.mean(contact == 0.0)) and 0 < share < 0.5
+    assert r.units["truck.axle1_left.contact"] == "-"
+
+
+def test_no_lift_off_no_warning_and_full_contact(paper_modal):
+    import warnings
+
+    sc = Scenario(
+        bridge=paper_modal,
+        road=Road.smooth(),
+        duration=1.0,
+        passes=[VehiclePass(paper_truck(), speed=20.0, lateral_position=-1.5, name="truck")],
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a warning here fails the test
+        r = run(sc)
+    assert all(np.all(r[c] == 1.0) for c in r.channels if c.endswith(".contact"))

@@ -8,6 +8,8 @@ Channel names, units and signs (the same for every engine):
   every body DOF of every vehicle, deviation from static equilibrium, upward and
   right-handed positive;
 - ``<vehicle>.<tyre>.load`` [N]: tyre force on the road, compression positive;
+- ``<vehicle>.<tyre>.contact`` [-]: 1 while the tyre touches the road, 0 while it is airborne
+  (lift-off; always 1 when ``Scenario.tyre_lift_off`` is False, the tyre then pulls instead);
 - ``<bearing>.reaction`` [N]: vertical force on the bridge, upward positive, self-weight
   included; ``<bearing>.reaction_quasistatic`` [N]: the same with the static wheel loads at
   their current positions and the bridge at rest (subtract it for the dynamic component).
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import platform
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -94,7 +97,8 @@ def expected_channels(scenario) -> dict[str, str]:
         unit = "m" if stem.endswith(".z") else "rad"
         out.update({f"{stem}.displacement": unit, f"{stem}.acceleration": f"{unit}/s^2"})
     for p in scenario.passes:
-        out.update({f"{p.name}.{t.name}.load": "N" for t in p.vehicle.model().tyres})
+        for t in p.vehicle.model().tyres:
+            out.update({f"{p.name}.{t.name}.load": "N", f"{p.name}.{t.name}.contact": "-"})
     for b in modal.bearing_names:
         out.update({f"{b}.reaction": "N", f"{b}.reaction_quasistatic": "N"})
     return out
@@ -134,9 +138,12 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         channels[f"{stem}.displacement"], units[f"{stem}.displacement"] = disp, unit
         channels[f"{stem}.acceleration"], units[f"{stem}.acceleration"] = acc, f"{unit}/s^2"
     loads = tables.loads_history(q, dq, states.y, states.dy, scenario.tyre_lift_off)
+    contact = (loads > 0.0) if scenario.tyre_lift_off else np.ones_like(loads, dtype=bool)
     for j, wname in enumerate(tables.wheels.names):
         channels[f"{wname}.load"] = loads[:, j]
-        units[f"{wname}.load"] = "N"
+        channels[f"{wname}.contact"] = contact[:, j].astype(float)
+        units[f"{wname}.load"], units[f"{wname}.contact"] = "N", "-"
+    _warn_lift_off(tables.wheels.names, states.time, contact)
     _add_reactions(modal, tables, q, loads, channels, units)
     if units != expected_channels(scenario):  # the promise every engine keeps (and metrics rely on)
         raise RuntimeError(
@@ -163,6 +170,22 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         **record.extra,
     }
     return Result(states.time, channels, units, meta)
+
+
+def _warn_lift_off(names, time: np.ndarray, contact: np.ndarray) -> None:
+    """One warning naming every wheel that left the road: when first, and for what share of the run."""
+    airborne = [
+        f"{name} first at t = {time[np.argmax(~contact[:, j])]:.4g} s, airborne {100 * np.mean(~contact[:, j]):.3g} % "
+        "of the run"
+        for j, name in enumerate(names)
+        if not contact[:, j].all()
+    ]
+    if airborne:
+        warnings.warn(
+            "tyres lost contact with the road (lift-off; the '<wheel>.contact' channels say when): "
+            + "; ".join(airborne),
+            stacklevel=4,
+        )
 
 
 def _add_reactions(modal, tables, q, loads, channels, units) -> None:

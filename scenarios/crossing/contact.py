@@ -95,7 +95,8 @@ class ContactTables:
 
     # ------------------------------------------------------------------ post-processing
     def loads_history(self, q, dq, y, dy, lift_off: bool) -> np.ndarray:
-        """Wheel loads (n_t, n_wheels) on the table grid from state histories (n_t, .)."""
+        """Wheel loads (n_t, n_wheels) on the table grid from state histories (n_t, .); with
+        ``lift_off`` a tyre that would pull on the road carries zero load (it is airborne)."""
         w = self.wheels
         delta = np.einsum("twm,tm->tw", self.phi, q) + self.r - y @ w.B.T
         ddelta = (

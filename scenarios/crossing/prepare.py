@@ -81,7 +81,7 @@ def prepare(scenario: Scenario, layout: str) -> Prepared:
                 f"crossed in {steps:.3g} steps, fewer than {MIN_STEPS_PER_CROSSING}; use step_size <= "
                 f"{length / p.speed / MIN_STEPS_PER_CROSSING:.3g} s"
             )
-    n_steps = int(round(scenario.end_time(length) / h))
+    n_steps = int(round(scenario.end_time() / h))
     n_wheels = sum(len(p.vehicle.model().tyres) for p in scenario.passes)
     v.size(
         "Scenario", "the contact tables (steps x wheels x modes)", (n_steps + 1) * n_wheels * scenario.bridge.n_modes

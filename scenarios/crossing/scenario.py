@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bridge_ffrf import validation as v
+from bridge_ffrf.deck import deck_x_range
 from bridge_ffrf.modal import ModalBridge
 
 from ..road import Road
@@ -31,10 +32,13 @@ class VehiclePass:
     lateral_position : float
         y of the vehicle's centreline on the deck [m] (0 = bridge centreline, + left).
     start_position : float, optional
-        x of the front axle at t = 0 [m]; default ``-DEFAULT_APPROACH_TIME * speed``
-        (x = 0 is the A1 joint for direction +1, the far end for direction -1).
+        Bridge coordinate x of the front axle at t = 0 [m] (x = 0 at the A1 joint, whatever the
+        direction). Default: ``DEFAULT_APPROACH_TIME`` of travel before the end where the
+        vehicle enters, the A1 end for direction +1 (x = -0.5 s * speed) and the A2 end for
+        direction -1 (x = L + 0.5 s * speed).
     direction : int
-        +1 drives towards increasing x (A1 -> A2), -1 the other way.
+        +1 drives towards increasing x (A1 -> A2), -1 the other way (A2 -> A1); a vehicle
+        driving -1 is turned round, so its left tyres are at smaller y.
     name : str
         Prefix of its channels ("truck" -> "truck.axle1_left.load").
     """
@@ -138,18 +142,22 @@ class Scenario:
         return dataclasses.replace(self, **changes)
 
     def start_position(self, p: VehiclePass) -> float:
-        return -DEFAULT_APPROACH_TIME * p.speed if p.start_position is None else float(p.start_position)
+        """x [m] of the pass's front axle at t = 0 (see ``VehiclePass.start_position``)."""
+        if p.start_position is not None:
+            return float(p.start_position)
+        x_lo, x_hi = deck_x_range(self.bridge)
+        entry = x_lo if p.direction == 1 else x_hi
+        return entry - p.direction * DEFAULT_APPROACH_TIME * p.speed
 
-    def end_time(self, bridge_length: float) -> float:
-        """Duration [s] of the run."""
+    def end_time(self, bridge_length: float | None = None) -> float:
+        """Duration [s] of the run: ``duration``, or the time when the last tyre of the last
+        vehicle has left the bridge over its exit end, plus ``tail``."""
         if self.duration is not None:
             return float(self.duration)
+        x_lo, x_hi = deck_x_range(self.bridge)
         t_last = 0.0
         for p in self.passes:
-            xs = [t.x for t in p.vehicle.model().tyres]
-            rear = min(xs) if xs else 0.0
-            travel = (
-                (bridge_length - self.start_position(p) - rear) if p.direction == 1 else (self.start_position(p) - rear)
-            )
-            t_last = max(t_last, travel / p.speed)
+            exit_ = x_hi if p.direction == 1 else x_lo
+            x0 = [self.start_position(p) + p.direction * t.x for t in p.vehicle.model().tyres]
+            t_last = max([t_last] + [p.direction * (exit_ - x) / p.speed for x in x0])
         return t_last + self.tail

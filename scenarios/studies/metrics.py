@@ -14,6 +14,8 @@ Kinds (each an entry of ``KINDS``, with its unit and whether it is a level in dB
   weighting, 21 one-third-octave bands 1-100 Hz (IEC 61260-1), energy sum (paper Eq. 13)
   [dB re 1e-5 m/s^2];
 - ``vl`` the JIS C 1510 vertical vibration level of the whole record [dB re 1e-5 m/s^2];
+- ``airborne`` the share of the run [-] a tyre's ``.contact`` channel is 0 (lift-off):
+  ``airborne:truck.axle1_left.contact``, or ``airborne:*.contact`` for the largest share;
 - ``dyn-rms``, ``dyn-peak`` the RMS and the peak |.| of a bearing's dynamic reaction, the
   total minus the quasi-static reaction [N].
 """
@@ -76,6 +78,16 @@ KINDS: dict[str, MetricKind] = {
             "JIS C 1510 vertical vibration level of the record",
             max,
             ".acceleration",
+        ),
+        MetricKind(
+            "airborne",
+            lambda r, c: float(np.mean(r[c] == 0.0)),
+            "channel",
+            "-",
+            False,
+            "share of the run a tyre is airborne",
+            max,
+            ".contact",
         ),
         MetricKind("dyn-rms", lambda r, b: _dynamic(r, b).rms, "bearing", "N", False, "RMS dynamic reaction"),
         MetricKind("dyn-peak", lambda r, b: _dynamic(r, b).peak, "bearing", "N", False, "peak |dynamic reaction|"),
