@@ -341,3 +341,55 @@ def test_no_lift_off_no_warning_and_full_contact(paper_modal):
         warnings.simplefilter("error")  # a warning here fails the test
         r = run(sc)
     assert all(np.all(r[c] == 1.0) for c in r.channels if c.endswith(".contact"))
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+def test_a_balanced_start_on_the_profile_has_no_start_transient(paper_modal, engine):
+    """Creeping at 0.5 m/s on the paper road's rough approach: starting in equilibrium on the
+    profile, a quarter car's wheel load stays within 2 % of its start value over 1 s (the
+    issue's bound; measured 0.38 %); starting in the flat-road equilibrium it drops onto the
+    profile and swings by 7.9 %. A single tyre carries the whole weight quasi-statically, so
+    what remains is dynamics alone (the truck's axles share their load according to the
+    profile under each of them, so its loads do change as it creeps)."""
+    from vehicles import QuarterCar
+
+    car = QuarterCar(4e3, 400.0, 4e5, 1.2e4, 1.6e6, 1e3)
+
+    def creep(start):
+        sc = Scenario(
+            bridge=paper_modal,
+            road=Road.paper(seed=0),
+            duration=1.0,
+            vehicle_start=start,
+            passes=[VehiclePass(car, speed=0.5, lateral_position=-1.5, start_position=-40.0, name="car")],
+        )
+        load = run(sc, engine=engine)["car.wheel.load"]
+        return np.abs(load / load[0] - 1).max()
+
+    assert creep("profile") < 0.02
+    assert creep("flat") > 0.05  # the check tells the two starts apart
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+def test_the_truck_starts_in_static_equilibrium_on_the_profile(paper_modal, engine):
+    """The start state is the static equilibrium on the road under the tyres, K y0 = R^T diag(k) r0
+    (K with the tyres), solved here from the vehicle's own linear model."""
+    truck = paper_truck()
+    road = Road.paper(seed=0)
+    sc = Scenario(
+        bridge=paper_modal,
+        road=road,
+        duration=0.2,
+        passes=[VehiclePass(truck, speed=100 / 3.6, lateral_position=-1.5, name="truck")],
+    )
+    r = run(sc, engine=engine)
+    model = truck.model()
+    x0 = r.metadata["passes"][0]["start_position"] + np.array([t.x for t in model.tyres])
+    r0 = np.array([road.elevation(x, "right" if t.y < 0 else "left") for x, t in zip(x0, model.tyres, strict=True)])
+    _, _, K = model.matrices(tyres=True)
+    k = np.array([t.stiffness for t in model.tyres])
+    y0 = np.linalg.solve(K, model.tyre_rows().T @ (k * r0))
+    start = np.array([r[f"truck.{b}.{d}.displacement"][0] for b, d in model.coordinates])
+    # the same linear solve in both places; Exudyn stores its node coordinates exactly
+    np.testing.assert_allclose(start, y0, rtol=1e-9, atol=1e-15)
+    assert np.abs(y0).max() > 1e-4  # the profile is not flat under the truck: a real test

@@ -26,9 +26,12 @@ class VehicleHandle:
     body_objects: dict[str, int]
 
 
-def add_vehicle(mbs, model: VehicleModel, name: str, origin: tuple[float, float]) -> VehicleHandle:
+def add_vehicle(
+    mbs, model: VehicleModel, name: str, origin: tuple[float, float], initial: dict | None = None
+) -> VehicleHandle:
     """Add a vehicle's bodies, joints and suspension to ``mbs``; ``origin`` (x, y) [m] places
-    its reference (front axle, centreline) in Exudyn's world."""
+    its reference (front axle, centreline) in Exudyn's world; ``initial`` maps body name ->
+    {dof: initial value [m or rad]} (deviations from equilibrium; default zero)."""
     from exudyn.itemInterface import (
         CoordinateConstraint,
         MarkerBodyPosition,
@@ -45,7 +48,10 @@ def add_vehicle(mbs, model: VehicleModel, name: str, origin: tuple[float, float]
     nodes, objects, heights, xs = {}, {}, {}, {}
     for b in model.bodies:
         pos = [x0 + b.x, y0, b.height]
-        node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=pos + [0.0, 0.0, 0.0]))
+        start = [0.0] * 6
+        for dof, value in (initial or {}).get(b.name, {}).items():
+            start[NODE_COORDINATE[dof]] = value
+        node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=pos + [0.0, 0.0, 0.0], initialCoordinates=start))
         jz = b.roll_inertia + b.pitch_inertia  # yaw is held by the joint: any positive value
         body = mbs.AddObject(
             ObjectRigidBody(nodeNumber=node, mass=b.mass, inertia=[b.roll_inertia, b.pitch_inertia, jz, 0.0, 0.0, 0.0])

@@ -159,6 +159,10 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         "road": scenario.road.description,
         "passes": [describe_pass(p, scenario) for p in scenario.passes],
         "tyre_lift_off": scenario.tyre_lift_off,
+        "vehicle_start": scenario.vehicle_start,
+        "static_wheel_loads": {
+            n: float(w) for n, w in zip(tables.wheels.names, tables.wheels.static_load, strict=True)
+        },
         "labels": dict(scenario.metadata),
         "wall_time_s": record.wall_time_s,
         "versions": {

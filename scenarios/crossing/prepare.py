@@ -36,6 +36,9 @@ class Prepared:
         [s]
     n_steps : int
         Steps of the run; the grid is ``step_size * (0 .. n_steps)``.
+    initial_vehicle : dict
+        ``"<pass>.<body>.<dof>"`` -> the vehicle's coordinate at t = 0 [m or rad] (deviation
+        from the flat-road equilibrium; see ``Scenario.vehicle_start``), every body DOF.
     """
 
     scenario: Scenario
@@ -44,6 +47,7 @@ class Prepared:
     tables: ContactTables
     step_size: float
     n_steps: int
+    initial_vehicle: dict
 
     @property
     def times(self) -> np.ndarray:
@@ -106,7 +110,29 @@ def prepare(scenario: Scenario, layout: str) -> Prepared:
     wheels = build_wheels(scenario, deck, layout)
     check_road(scenario.road, wheels, n_steps * h)
     tables = ContactTables(scenario.bridge, scenario.road, wheels, h, n_steps, deck)
-    return Prepared(scenario, deck, wheels, tables, h, n_steps)
+    return Prepared(scenario, deck, wheels, tables, h, n_steps, initial_vehicle(scenario, tables))
+
+
+def initial_vehicle(scenario: Scenario, tables: ContactTables) -> dict[str, float]:
+    """Every vehicle's coordinates at t = 0: zero on a ``"flat"`` start; on a ``"profile"``
+    start the static equilibrium on the road under its tyres, K y0 = R^T diag(k) r (K with the
+    tyres, R the tyres' rows, r the road elevations under them at t = 0; the bridge at rest)."""
+    out: dict[str, float] = {}
+    offset = 0
+    for p in scenario.passes:
+        model = p.vehicle.model()
+        n_tyres = len(model.tyres)
+        r = tables.r[0, offset : offset + n_tyres]
+        offset += n_tyres
+        if not model.bodies:
+            continue
+        y0 = np.zeros(len(model.coordinates))
+        if scenario.vehicle_start == "profile":
+            _, _, K = model.matrices(tyres=True)
+            k = np.array([t.stiffness for t in model.tyres])
+            y0 = np.linalg.solve(K, model.tyre_rows().T @ (k * r))
+        out.update({f"{p.name}.{b}.{d}": float(v) for (b, d), v in zip(model.coordinates, y0, strict=True)})
+    return out
 
 
 def _check_probes(scenario: Scenario, deck: DeckInterpolator) -> None:

@@ -18,6 +18,7 @@ from ..road import Road
 
 DEFAULT_APPROACH_TIME = 0.5  # [s] of travel before the front axle reaches x = 0 (paper Fig. 12: entry at 0.5 s)
 DEFAULT_TAIL = 0.5  # [s] of free vibration after the last axle leaves the bridge
+VEHICLE_STARTS = ("profile", "flat")
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,12 @@ class Scenario:
         Every wheel's load is always recorded.
     tyre_lift_off : bool
         No tensile contact force: a tyre that would pull on the road carries zero load.
+    vehicle_start : str
+        ``"profile"`` (default): every vehicle starts at rest in static equilibrium on the road
+        elevations under its tyres at t = 0, so no start transient enters the results.
+        ``"flat"``: at rest in the equilibrium of a flat road; on a rough road the vehicle then
+        drops onto the profile (the behaviour before ``"profile"``; for comparison). For a
+        run-in on the road before the bridge, give ``VehiclePass.start_position``.
     metadata : dict
         Free-form labels copied into the result's metadata (e.g. ``{"case": "PIN-WO-B"}``).
     """
@@ -98,6 +105,7 @@ class Scenario:
     tail: float = DEFAULT_TAIL
     observe: tuple = ()
     tyre_lift_off: bool = True
+    vehicle_start: str = "profile"
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -119,6 +127,7 @@ class Scenario:
             v.number("Scenario", "duration", self.duration, low=self.step_size, low_open=True, unit="s")
         v.nonnegative("Scenario", "tail", self.tail, "s")
         v.flag("Scenario", "tyre_lift_off", self.tyre_lift_off)
+        v.choice("Scenario", "vehicle_start", self.vehicle_start, VEHICLE_STARTS)
         if not isinstance(self.metadata, dict):
             raise TypeError(f"Scenario.metadata must be a dict, got {type(self.metadata).__name__}")
         object.__setattr__(self, "metadata", dict(self.metadata))  # our own copy: the caller's dict stays theirs

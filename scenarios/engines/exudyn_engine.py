@@ -79,7 +79,11 @@ class ExudynEngine(Engine):
             model = p.vehicle.model()
             if not model.bodies:
                 continue
-            handle = add_vehicle(mbs, model, p.name, origin=(-_EXUDYN_WORLD_SPACING * (p_index + 1), 0.0))
+            initial = {
+                b.name: {d: prepared.initial_vehicle[f"{p.name}.{b.name}.{d}"] for d in b.dofs} for b in model.bodies
+            }
+            origin = (-_EXUDYN_WORLD_SPACING * (p_index + 1), 0.0)
+            handle = add_vehicle(mbs, model, p.name, origin=origin, initial=initial)
             coupling_nodes += [handle.body_nodes[b] for b in tyre_bodies]
             body_nodes += [(p.name, b.name, handle.body_nodes[b.name], b.name in tyre_bodies) for b in model.bodies]
         m = modal.n_modes

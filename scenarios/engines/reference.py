@@ -86,6 +86,12 @@ def _run(scenario: Scenario, options: ReferenceOptions) -> Result:
     ddy = np.zeros_like(y)
     iterations = 0
 
+    offset = 0  # the vehicles' initial coordinates (Scenario.vehicle_start), linear layout
+    for pv in scenario.passes:
+        coords = pv.vehicle.model().coordinates
+        for i, (body, dof) in enumerate(coords):
+            y[0, offset + i] = prepared.initial_vehicle[f"{pv.name}.{body}.{dof}"]
+        offset += len(coords)
     # initial accelerations from the initial state (static equilibrium: zero in practice)
     fq0, fy0 = tables.generalized_forces(0.0, q[0], dq[0], y[0], dy[0], lift)
     ddq[0] = fq0 - d * dq[0] - om2 * q[0]

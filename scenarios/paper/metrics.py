@@ -58,6 +58,7 @@ def case_metrics(result, modal) -> dict:
     out["ovl_max"] = float(max(ovl))
     out["ovl_min"] = float(min(ovl))
     out["x_ovl_max"] = float(x[int(np.argmax(ovl))])
-    w = result[FIGURE_WHEEL]
-    out["wheel_load_daf"] = float(w.max() / w[0])
+    # the peak over the static wheel load on a flat road (the load at t = 0 equals it only on a flat start)
+    static = result.metadata["static_wheel_loads"][FIGURE_WHEEL.removesuffix(".load")]
+    out["wheel_load_daf"] = float(result[FIGURE_WHEEL].max() / static)
     return out
