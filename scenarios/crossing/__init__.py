@@ -9,7 +9,7 @@ from .channels import RunRecord, States, body_channel_stems, expected_channels, 
 from .contact import ContactTables
 from .errors import SolverError
 from .prepare import Prepared, prepare
-from .result import Result
+from .result import Result, from_xarray, read_csv
 from .scenario import DEFAULT_APPROACH_TIME, DEFAULT_TAIL, Scenario, VehiclePass
 from .wheels import LAYOUTS, Wheels
 
@@ -28,7 +28,9 @@ __all__ = [
     "Wheels",
     "body_channel_stems",
     "expected_channels",
+    "from_xarray",
     "linear_body_states",
     "make_result",
     "prepare",
+    "read_csv",
 ]

@@ -1,8 +1,22 @@
-"""``Result``: time, named channels with units, and what reproduces the run."""
+"""``Result``: time, named channels with units, and what reproduces the run; its files.
+
+- ``Result.save`` / ``Result.load``: one ``.npz``, lossless;
+- ``Result.to_csv`` / ``read_csv``: time and every channel, one column each, a two-line header
+  (names, then units), the metadata as JSON on a leading ``#`` line; 17 significant digits, so
+  the round trip is exact;
+- ``Result.to_dataframe()``: a ``pandas.DataFrame`` indexed by time [s], units in ``attrs``;
+- ``Result.to_xarray()`` / ``from_xarray``: an ``xarray.Dataset`` with a time coordinate and one
+  variable per channel (``units``, ``description``), the metadata as attributes; netCDF through
+  ``Dataset.to_netcdf``.
+
+pandas and xarray are optional: ``pip install -e ".[io]"``.
+"""
 
 from __future__ import annotations
 
+import csv
 import difflib
+import importlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from bridge_ffrf.files import read_json_header, read_npz, write_npz_atomic
+from bridge_ffrf.files import read_json_header, read_npz, write_npz_atomic, write_text_atomic
 
 #: What ``save`` writes into its header, and what ``load`` accepts.
 FILE_KIND = "vbi-result"
@@ -79,6 +93,18 @@ class Result:
             **{f"c{i}": self.channels[n] for i, n in enumerate(names)},
         )
 
+    def to_csv(self, path: str | Path) -> Path:
+        """Write CSV (see the module docstring); refuses any extension but ``.csv``."""
+        return to_csv(self, path)
+
+    def to_dataframe(self):
+        """A ``pandas.DataFrame`` (see the module docstring)."""
+        return to_dataframe(self)
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` (see the module docstring)."""
+        return to_xarray(self)
+
     @classmethod
     def load(cls, path: str | Path) -> Result:
         """A result written by ``save``; ``ValueError`` naming the file if it is missing,
@@ -104,3 +130,94 @@ def _jsonable(obj):
     if isinstance(obj, (np.floating, np.integer)):
         return obj.item()
     return str(obj)
+
+
+#: What each channel suffix means (the variables' ``description`` attribute).
+DESCRIPTIONS = {
+    ".displacement": "displacement (deck points downward positive; vehicle DOFs upward, right-handed)",
+    ".velocity": "velocity (deck points downward positive)",
+    ".acceleration": "acceleration (deck points downward positive; vehicle DOFs upward, right-handed)",
+    ".load": "tyre force on the road, compression positive",
+    ".contact": "1 while the tyre touches the road, 0 while airborne",
+    ".reaction": "vertical bearing force on the bridge, upward positive, self-weight included",
+    ".reaction_quasistatic": "the same for static wheel loads at their current positions, bridge at rest",
+}
+
+
+def describe(channel: str) -> str:
+    return next((d for s, d in DESCRIPTIONS.items() if channel.endswith(s)), "")
+
+
+def _require(module: str):
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise ImportError(f'{module} is needed for this export: pip install -e ".[io]"') from None
+
+
+def to_csv(result: Result, path: str | Path) -> Path:
+    """Write ``result`` as CSV (see the module docstring); refuses any extension but ``.csv``."""
+    path = Path(path)
+    if path.suffix != ".csv":
+        raise ValueError(f"to_csv writes .csv files, got {path.name!r}")
+    names = sorted(result.channels)
+    lines = ["# " + json.dumps(result.metadata, default=_jsonable)]
+    lines.append(",".join(["time"] + names))
+    lines.append(",".join(["s"] + [result.units[n] for n in names]))
+    data = np.column_stack([result.time] + [result.channels[n] for n in names])
+    lines += [",".join(f"{v:.17g}" for v in row) for row in data]
+    return write_text_atomic(path, "\n".join(lines) + "\n")
+
+
+def read_csv(path: str | Path) -> Result:
+    """A ``Result`` from a file written by ``to_csv``; ``ValueError`` naming the file otherwise."""
+    path = Path(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            first = fh.readline()
+            if not first.startswith("# "):
+                raise ValueError("no metadata line")
+            metadata = json.loads(first[2:])
+            rows = list(csv.reader(fh))
+        names, units = rows[0], rows[1]
+        if names[0] != "time" or len(units) != len(names):
+            raise ValueError("the header is not time, channels / units")
+        data = np.array(rows[2:], dtype=float)
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, ValueError, IndexError) as err:
+        raise ValueError(f"result CSV {path}: unreadable ({err})") from None
+    channels = {n: data[:, i + 1] for i, n in enumerate(names[1:])}
+    return Result(data[:, 0], channels, dict(zip(names[1:], units[1:], strict=True)), metadata)
+
+
+def to_dataframe(result: Result):
+    """A ``pandas.DataFrame``: index ``time`` [s], one column per channel; ``attrs`` holds the
+    units and the metadata."""
+    pd = _require("pandas")
+    frame = pd.DataFrame({n: result.channels[n] for n in sorted(result.channels)}, index=result.time)
+    frame.index.name = "time"
+    frame.attrs = {"units": dict(result.units), "metadata": json.loads(json.dumps(result.metadata, default=_jsonable))}
+    return frame
+
+
+def to_xarray(result: Result):
+    """An ``xarray.Dataset`` (see the module docstring); metadata values that are not strings
+    or numbers are stored as JSON strings (``metadata_json`` holds the whole of it)."""
+    xr = _require("xarray")
+    data_vars = {
+        n: ("time", result.channels[n], {"units": result.units[n], "description": describe(n)})
+        for n in sorted(result.channels)
+    }
+    attrs = {"metadata_json": json.dumps(result.metadata, default=_jsonable)}
+    for key, value in result.metadata.items():
+        if isinstance(value, (str, int, float)) and not isinstance(value, bool):
+            attrs[key] = value
+    return xr.Dataset(data_vars, coords={"time": ("time", result.time, {"units": "s"})}, attrs=attrs)
+
+
+def from_xarray(dataset) -> Result:
+    """A ``Result`` from a dataset made by ``to_xarray`` (or read from its netCDF file)."""
+    if "metadata_json" not in dataset.attrs:
+        raise ValueError("from_xarray: the dataset was not written by to_xarray (no metadata_json attribute)")
+    channels = {n: np.asarray(dataset[n].values) for n in dataset.data_vars}
+    units = {n: str(dataset[n].attrs.get("units", "")) for n in dataset.data_vars}
+    return Result(np.asarray(dataset["time"].values), channels, units, json.loads(dataset.attrs["metadata_json"]))

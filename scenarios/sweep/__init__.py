@@ -5,7 +5,7 @@ or on a Dask cluster (``executors``), and aggregation (``aggregate``).
 ``from scenarios.sweep import SweepSpec, sweep, aggregate``.
 """
 
-from .aggregate import aggregate
+from .aggregate import aggregate, records_table, records_to_csv, records_to_dataframe
 from .executors import EXECUTORS, run_case, sweep
 from .parameters import PARAMETERS, apply_parameter
 from .plots import plot_metric
@@ -20,6 +20,9 @@ __all__ = [
     "apply_parameter",
     "load_records",
     "plot_metric",
+    "records_table",
+    "records_to_csv",
+    "records_to_dataframe",
     "run_case",
     "sweep",
 ]

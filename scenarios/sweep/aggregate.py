@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 import bridge_ffrf.validation as validation
+from bridge_ffrf.files import write_text_atomic
 
 
 def aggregate(
@@ -52,3 +54,40 @@ def aggregate(
             stats[m] = s
         out[key] = stats
     return out
+
+
+def records_table(records: Mapping[str, dict]) -> tuple[list[str], list[list]]:
+    """One row per case: ``id``, its parameters, its metrics, its wall time [s]; and the header."""
+    if not records:
+        raise ValueError("records_table: no records (has the sweep run?)")
+    params = sorted(set().union(*(r["params"] for r in records.values())))
+    metrics = sorted(set().union(*(r["metrics"] for r in records.values())))
+    header = ["id", *params, *metrics, "wall_time_s"]
+    rows = [
+        [cid, *(r["params"].get(k) for k in params), *(r["metrics"].get(m) for m in metrics), r.get("wall_time_s")]
+        for cid, r in sorted(records.items())
+    ]
+    return header, rows
+
+
+def records_to_csv(records: Mapping[str, dict], path) -> Path:
+    """The records as CSV (``records_table``), written atomically."""
+    import csv
+    import io
+
+    header, rows = records_table(records)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([[f"{v:.17g}" if isinstance(v, float) else v for v in row] for row in rows])
+    return write_text_atomic(path, buffer.getvalue())
+
+
+def records_to_dataframe(records: Mapping[str, dict]):
+    """The records as a ``pandas.DataFrame`` indexed by case id (``pip install -e ".[io]"``)."""
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError('pandas is needed for records_to_dataframe: pip install -e ".[io]"') from None
+    header, rows = records_table(records)
+    return pd.DataFrame(rows, columns=header).set_index("id")

@@ -1,0 +1,84 @@
+"""Results and sweep records leave the project without loss: CSV, pandas, xarray and netCDF."""
+
+import numpy as np
+import pytest
+
+from scenarios import Road, Scenario, VehiclePass, run
+from scenarios.crossing import from_xarray, read_csv
+from scenarios.sweep import SweepSpec, records_to_csv, records_to_dataframe, sweep
+from vehicles import SprungMass
+
+
+@pytest.fixture(scope="module")
+def result(beam_modal):
+    sc = Scenario(
+        bridge=beam_modal,
+        road=Road.paper(seed=1, bumps=False, start=-10.0, length=60.0),
+        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
+        observe=["span1_mid", ("probe", 5.0, 0.0)],
+    )
+    return run(sc)
+
+
+def same(a, b):
+    assert sorted(a.channels) == sorted(b.channels) and a.units == b.units
+    assert np.array_equal(a.time, b.time)
+    for n in a.channels:
+        assert np.array_equal(a[n], b[n]), n  # bit-identical
+
+
+def test_csv_round_trip_is_exact_with_units(result, tmp_path):
+    path = result.to_csv(tmp_path / "run.csv")
+    lines = path.read_text().splitlines()
+    assert lines[0].startswith("# {") and lines[1].split(",")[0] == "time" and lines[2].split(",")[0] == "s"
+    assert "car.wheel.load" in lines[1] and "N" in lines[2].split(",")
+    back = read_csv(path)
+    same(result, back)  # 17 significant digits: every float64 comes back as it was
+    assert back.metadata["engine"] == "exudyn"
+    with pytest.raises(ValueError, match=r"to_csv writes \.csv files"):
+        result.to_csv(tmp_path / "run.txt")
+    (tmp_path / "bad.csv").write_text("x,y\n1,2\n")
+    with pytest.raises(ValueError, match=r"bad\.csv: unreadable"):
+        read_csv(tmp_path / "bad.csv")
+
+
+def test_dataframe_holds_every_channel_with_units(result):
+    frame = result.to_dataframe()
+    assert frame.index.name == "time" and np.array_equal(frame.index.values, result.time)
+    assert set(frame.columns) == set(result.channels)
+    assert np.array_equal(frame["span1_mid.acceleration"].values, result["span1_mid.acceleration"])
+    assert frame.attrs["units"]["car.wheel.load"] == "N"
+
+
+def test_netcdf_round_trip_is_bit_identical_with_units(result, tmp_path):
+    import xarray as xr
+
+    ds = result.to_xarray()
+    assert (
+        ds["car.wheel.load"].attrs["units"] == "N"
+        and "compression positive" in ds["car.wheel.load"].attrs["description"]
+    )
+    assert ds["time"].attrs["units"] == "s" and ds.attrs["engine"] == "exudyn"
+    path = tmp_path / "run.nc"
+    ds.to_netcdf(path, engine="scipy")
+    with xr.open_dataset(path, engine="scipy") as back:
+        again = from_xarray(back.load())
+    same(result, again)
+    assert again.metadata["passes"][0]["name"] == "car"
+
+
+def test_sweep_records_as_csv_and_dataframe(beam_modal, tmp_path):
+    base = Scenario(
+        bridge=beam_modal,
+        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
+        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
+        step_size=2e-3,
+        observe=["span1_mid"],
+    )
+    spec = SweepSpec(base=base, grid={"speed": [10.0, 15.0]}, metrics=("max:car.wheel.load", "dyn-rms:support0"))
+    records = sweep(spec, tmp_path / "store", executor="serial", save_results=False, progress=lambda *_: None)
+    frame = records_to_dataframe(records)
+    assert list(frame.index) == ["00000", "00001"] and list(frame["speed"]) == [10.0, 15.0]
+    text = records_to_csv(records, tmp_path / "records.csv").read_text().splitlines()
+    assert text[0] == "id,speed,dyn-rms:support0,max:car.wheel.load,wall_time_s"
+    assert float(text[1].split(",")[3]) == records["00000"]["metrics"]["max:car.wheel.load"]
