@@ -1,5 +1,6 @@
 """Study layer: metrics, the integrator report, convergence bookkeeping."""
 
+import numpy as np
 import pytest
 
 from bridge_ffrf import reduce_bridge
@@ -64,3 +65,45 @@ def test_integrator_report_with_named_metrics_on_any_bridge():
     assert "peak:span1_mid.acceleration [rel.]" in report_markdown(rows, "vbi integrators case.py")
     with pytest.raises(ValueError, match="Node11.acceleration"):  # the paper's metrics need the paper's nodes
         integrator_report(sc, ["newmark"], [1e-3], 5e-4, PAPER_METRICS, progress=lambda *_: None)
+
+
+def test_sweep_metrics_equal_postproc_on_the_saved_result(tmp_path):
+    """The registry's level, reaction and wheel-load metrics from a sweep are the numbers
+    postproc gives on the Result the sweep saved (the same functions: equal to the last bit)."""
+    import postproc
+    from bridge_ffrf import beam_bridge
+    from scenarios import Result
+    from scenarios.sweep import SweepSpec, sweep
+    from vehicles import SprungMass
+
+    base = Scenario(
+        bridge=reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False),
+        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
+        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
+        step_size=1e-3,
+        observe=["span1_mid"],
+    )
+    names = (
+        "vl:span1_mid.acceleration",
+        "vl-meter:span1_mid.acceleration",
+        "ovl:span1_mid.acceleration",
+        "dyn-rms:support0",
+        "dyn-peak:support0",
+        "dlc:car.wheel.load",
+    )
+    spec = SweepSpec(base=base, grid={"speed": [15.0]}, metrics=names)
+    record = sweep(spec, tmp_path, executor="serial", progress=lambda *_: None)["00000"]["metrics"]
+    r = Result.load(tmp_path / "cases" / "00000.npz")
+    a, fs = r["span1_mid.acceleration"], r.sampling_rate
+    dyn = postproc.reaction_summary(r["support0.reaction"], r["support0.reaction_quasistatic"])
+    load = r["car.wheel.load"]
+    expected = {
+        "vl:span1_mid.acceleration": postproc.vibration_level(a, fs),
+        "vl-meter:span1_mid.acceleration": postproc.vibration_level(a, fs, time_constant=0.63),
+        "ovl:span1_mid.acceleration": postproc.overall_level(postproc.band_levels(a, fs)[1]),
+        "dyn-rms:support0": dyn.rms,
+        "dyn-peak:support0": dyn.peak,
+        "dlc:car.wheel.load": np.std(load) / np.mean(load),
+    }
+    assert record == expected  # the same functions on the same arrays, and JSON keeps every float64
+    assert 0 < record["dlc:car.wheel.load"] < 1

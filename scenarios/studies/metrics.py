@@ -14,6 +14,10 @@ Kinds (each an entry of ``KINDS``, with its unit and whether it is a level in dB
   weighting, 21 one-third-octave bands 1-100 Hz (IEC 61260-1), energy sum (paper Eq. 13)
   [dB re 1e-5 m/s^2];
 - ``vl`` the JIS C 1510 vertical vibration level of the whole record [dB re 1e-5 m/s^2];
+- ``vl-meter`` the same as a level meter reads it, the maximum of the 0.63 s exponential
+  running RMS (JIS C 1510) [dB re 1e-5 m/s^2];
+- ``dlc`` a wheel's dynamic load coefficient, std / mean of its load over the run [-]
+  (``dlc:truck.axle1_left.load``; ``dlc:*.load`` for the largest);
 - ``airborne`` the share of the run [-] a tyre's ``.contact`` channel is 0 (lift-off):
   ``airborne:truck.axle1_left.contact``, or ``airborne:*.contact`` for the largest share;
 - ``dyn-rms``, ``dyn-peak`` the RMS and the peak |.| of a bearing's dynamic reaction, the
@@ -78,6 +82,26 @@ KINDS: dict[str, MetricKind] = {
             "JIS C 1510 vertical vibration level of the record",
             max,
             ".acceleration",
+        ),
+        MetricKind(
+            "vl-meter",
+            lambda r, c: postproc.vibration_level(r[c], r.sampling_rate, time_constant=0.63),
+            "channel",
+            "dB",
+            True,
+            "JIS C 1510 vertical level as a meter reads it: maximum of the 0.63 s running RMS",
+            max,
+            ".acceleration",
+        ),
+        MetricKind(
+            "dlc",
+            lambda r, c: float(np.std(r[c]) / np.mean(r[c])),
+            "channel",
+            "-",
+            False,
+            "dynamic load coefficient of a wheel: std / mean of its load over the run",
+            max,
+            ".load",
         ),
         MetricKind(
             "airborne",
