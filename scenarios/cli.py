@@ -89,10 +89,30 @@ def _load_scenario(path: Path):
     return sc
 
 
+def _apply_sets(sc, sets: list[str]):
+    """The scenario with ``name=value`` settings applied, by the sweep's parameter names
+    (``speed=20``, ``road_seed=3``, ``vehicle.mass=2500``; comma-separated or repeated)."""
+    from .sweep.parameters import INTEGER_PARAMETERS, apply_parameter, check_parameter, check_value
+
+    for item in (s for group in sets for s in group.split(",") if s.strip()):
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise ValueError(f"--set takes name=value, got {item!r}")
+        check_parameter(sc, name)
+        try:
+            value = int(text) if name in INTEGER_PARAMETERS else float(text)
+        except ValueError:
+            raise ValueError(f"--set {name}: not a number: {text!r}") from None
+        sc = apply_parameter(sc, name, check_value(name, value, f"--set {name}"))
+    return sc
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from .engines import run
+    from .studies.summary import summary_rows
 
-    sc = _load_scenario(args.scenario)
+    sc = _apply_sets(_load_scenario(args.scenario), args.set or [])
     out = args.out or Path("vbi-output") / f"{args.scenario.stem}.npz"
     out.parent.mkdir(parents=True, exist_ok=True)
     print(
@@ -105,10 +125,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(
         f"{result.metadata['n_steps']} steps in {result.metadata['wall_time_s']:.2f} s; {len(result.channels)} channels"
     )
-    for name in sorted(result.channels):
-        v = result[name]
-        print(f"  {name:<32} peak |x| = {abs(v).max():.4g} {result.units[name]}")
-    print(f"wrote {path}")
+    for what, value, unit in summary_rows(result):
+        print(f"  {what:<52} {value:>12.4g} {unit}")
+    print(f"wrote {path} ({len(result.channels)} channels; Result.load, or to_csv / to_xarray)")
     return 0
 
 
@@ -169,10 +188,41 @@ def _cmd_convergence(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Vehicles ``vbi paper --vehicle`` knows by name (any other: a Python file defining ``vehicle``).
+VEHICLES = {"paper-truck": "vehicles.paper_truck"}
+
+
+def _vehicle(spec: str | None):
+    """``None`` (the paper truck), a name of ``VEHICLES``, or a Python file defining ``vehicle``."""
+    if spec is None:
+        return None
+    if spec in VEHICLES:
+        import importlib
+
+        module, name = VEHICLES[spec].rsplit(".", 1)
+        return getattr(importlib.import_module(module), name)()
+    path = Path(spec)
+    if path.suffix != ".py":
+        raise ValueError(
+            f"--vehicle must be one of {sorted(VEHICLES)} or a Python file defining 'vehicle', got {spec!r}"
+        )
+    namespace = _run_file(path, "vbi_vehicle")
+    if "vehicle" not in namespace:
+        raise ValueError(f"{path} must define a variable named 'vehicle' (e.g. vehicles.QuarterCar(...))")
+    return namespace["vehicle"]
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     from .paper import StudySettings, run_study
 
-    settings = StudySettings(step_size=args.step, seed=args.seed, samples=args.samples, workers=args.workers)
+    settings = StudySettings(
+        step_size=args.step,
+        seed=args.seed,
+        samples=args.samples,
+        workers=args.workers,
+        speed=args.speed / 3.6,
+        vehicle=_vehicle(args.vehicle),
+    )
     run_study(args.out, settings, save_results=not args.no_results)
     return 0
 
@@ -239,6 +289,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("scenario", type=Path)
     p.add_argument("--engine", default="exudyn", help="engine name (exudyn or reference; default exudyn)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="change the scenario by parameter name, as in sweeps: speed=20 (m/s), road_seed=3, lateral_position=-1 "
+        "(m), step_size, tail (s), vehicle.<field>; repeat or separate by commas",
+    )
     p.add_argument("--out", type=Path, help="default: vbi-output/<file stem>.npz")
     p.set_defaults(func=_cmd_run)
     p = sub.add_parser(
@@ -283,6 +340,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--workers", type=int, default=min(2, os.cpu_count() or 1), help="parallel processes (default: up to 2 cores)"
+    )
+    p.add_argument("--speed", type=float, default=100.0, help="vehicle speed [km/h] (default 100, the paper's)")
+    p.add_argument(
+        "--vehicle",
+        help=f"vehicle: {', '.join(sorted(VEHICLES))} (default: the paper truck) or a Python file defining 'vehicle'",
     )
     p.add_argument("--no-results", action="store_true", help="do not save every Result (.npz)")
     p.set_defaults(func=_cmd_paper)

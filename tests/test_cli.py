@@ -1,6 +1,7 @@
 """The ``vbi`` command line."""
 
 import numpy as np
+import pytest
 
 from scenarios import Result
 from scenarios.cli import main
@@ -41,3 +42,35 @@ def test_vbi_road_and_modes(tmp_path):
     assert (tmp_path / "road" / "road_psd.png").exists()
     assert main(["modes", "--variant", "PIN-WO", "--n-modes", "25", "--out", str(tmp_path / "modes")]) == 0
     assert "| 1 |" in (tmp_path / "modes" / "frequencies.md").read_text()
+
+
+def test_vbi_run_set_changes_the_scenario_and_prints_a_table(tmp_path, capsys):
+    path = tmp_path / "case.py"
+    path.write_text(SCENARIO)
+    out = tmp_path / "slow.npz"
+    assert main(["run", str(path), "--set", "speed=10", "--set", "tail=0.2", "--out", str(out)]) == 0
+    r = Result.load(out)
+    assert r.metadata["passes"][0]["speed"] == 10.0  # was 20 in the file
+    assert r.time[-1] == pytest.approx((20.0 + 0.5 * 10.0) / 10.0 + 0.2, abs=1e-9)  # the run follows the speed
+    text = capsys.readouterr().out
+    for line in ("span1_mid: peak |acceleration|", "span1_mid: JIS VL of the record", "support0: dynamic reaction"):
+        assert line in text
+    assert "m.wheel: airborne share" in text and "m.wheel: DLC" in text
+    assert main(["run", str(path), "--set", "sped=10"]) == 2
+    assert "unknown parameter 'sped'" in capsys.readouterr().err
+
+
+def test_vbi_paper_takes_speed_and_vehicle(tmp_path, monkeypatch):
+    """The study's options reach the study (its running is tested in test_paper_study.py)."""
+    import scenarios.paper as paper
+
+    seen = {}
+    monkeypatch.setattr(paper, "run_study", lambda out, settings, save_results: seen.update(settings=settings))
+    vehicle = tmp_path / "car.py"
+    vehicle.write_text("from vehicles import SprungMass\nvehicle = SprungMass(mass=1500.0, stiffness=1e6)\n")
+    assert main(["paper", "--speed", "60", "--vehicle", str(vehicle), "--out", str(tmp_path / "p")]) == 0
+    s = seen["settings"]
+    assert s.speed == pytest.approx(60 / 3.6) and s.vehicle.mass == 1500.0
+    assert main(["paper", "--vehicle", "paper-truck", "--out", str(tmp_path / "p")]) == 0
+    assert type(seen["settings"].vehicle).__name__ == "Truck8DOF"
+    assert main(["paper", "--vehicle", "bus"]) == 2

@@ -62,6 +62,19 @@ def test_samples_give_mean_and_spread(tmp_path):
     assert np.isfinite(s["rms_dyn_A1_G1_std"])
 
 
+def test_another_speed_and_vehicle_reach_the_tables(tmp_path):
+    import dataclasses
+
+    from vehicles import QuarterCar
+
+    car = QuarterCar(4e3, 400.0, 4e5, 1.2e4, 1.6e6, 1e3)
+    settings = dataclasses.replace(SHORT, speed=60 / 3.6, duration=1.2, vehicle=car)
+    summary = run_study(tmp_path, settings, save_results=False, progress=lambda *_: None)
+    assert "QuarterCar at 60 km/h" in (tmp_path / "comparison.md").read_text()
+    assert (tmp_path / "summary.md").read_text().startswith("Paper study: QuarterCar at 60 km/h")
+    assert summary["PIN-WO-B"]["peak_wheel_load"] > 0
+
+
 def test_bad_settings():
     import dataclasses
 

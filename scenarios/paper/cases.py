@@ -8,6 +8,7 @@ V1, V2), its bearings and its centreline node set.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -63,6 +64,8 @@ class StudySettings:
         Parallel processes.
     duration : float, optional
         [s]; None: until the truck has left, plus the default tail.
+    vehicle : optional
+        A vehicle from ``vehicles`` instead of the paper's truck (default ``None``: ``paper_truck()``).
     """
 
     step_size: float = 1e-3
@@ -74,6 +77,7 @@ class StudySettings:
     max_modes: int = 300
     workers: int = 2
     duration: float | None = None
+    vehicle: Any = None
 
     def __post_init__(self) -> None:
         owner = "StudySettings"
@@ -87,6 +91,14 @@ class StudySettings:
         validation.integer(owner, "workers", self.workers, low=1, high=256)
         if self.duration is not None:
             validation.positive(owner, "duration", self.duration, "s")
+        if self.vehicle is not None and (
+            isinstance(self.vehicle, type) or not callable(getattr(self.vehicle, "model", None))
+        ):
+            raise TypeError(f"StudySettings.vehicle must be a vehicle instance from `vehicles`, got {self.vehicle!r}")
+
+    def truck(self):
+        """The study's vehicle: ``vehicle``, or the paper's truck."""
+        return paper_truck() if self.vehicle is None else self.vehicle
 
 
 #: The shortened study of the regression test: modes up to 30 Hz, 2 ms steps, the first 2.5 s.
@@ -116,7 +128,9 @@ def scenario(case: str, settings: StudySettings, seed: int) -> Scenario:
         bridge=modal,
         road=Road.paper(seed=seed, bumps=case.endswith("-B")),
         passes=[
-            VehiclePass(paper_truck(), speed=settings.speed, lateral_position=settings.lateral_position, name="truck")
+            VehiclePass(
+                settings.truck(), speed=settings.speed, lateral_position=settings.lateral_position, name="truck"
+            )
         ],
         step_size=settings.step_size,
         duration=settings.duration,

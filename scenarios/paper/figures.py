@@ -14,7 +14,6 @@ from postproc import plots
 from ..road import Road
 from ..road.plots import plot_road_psd
 from .cases import BEARINGS, CASES, modal_bridge
-from .metrics import FIGURE_WHEEL
 
 
 def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path]:
@@ -51,12 +50,12 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
         fig, axes = plt.subplots(3, 3, figsize=(13, 7.5), sharex=True)
         for col, case in enumerate(chosen):
             s = series[case]
-            axes[0, col].plot(s["time"], np.array(s[FIGURE_WHEEL]) / 1e3, lw=0.7)
+            axes[0, col].plot(s["time"], np.array(s["wheel"]) / 1e3, lw=0.7)
             axes[0, col].set_title(case)
             axes[1, col].plot(s["time"], s["Node11.acceleration"], lw=0.6)
             axes[2, col].plot(s["time"], s["Node74.acceleration"], lw=0.6)
         for row, label in enumerate(
-            ("tandem front-left wheel load [kN]", "Node11 acc. [m/s$^2$]", "Node74 acc. [m/s$^2$]")
+            (f"load of {s['wheel_name']} [kN]", "Node11 acc. [m/s$^2$]", "Node74 acc. [m/s$^2$]")
         ):
             axes[row, 0].set_ylabel(label)
         for ax in axes[2]:

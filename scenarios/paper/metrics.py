@@ -39,6 +39,15 @@ REQUIRED_OBSERVATIONS = ("Node11", "Node74", "A1_G1")
 FIGURE_WHEEL = "truck.axle2_left.load"
 
 
+def figure_wheel(result) -> str:
+    """The wheel-load channel of Figs. 8-9 and of ``wheel_load_daf``: the paper truck's tandem
+    front-left tyre, or for another vehicle the tyre with the largest static load."""
+    if FIGURE_WHEEL in result.channels:
+        return FIGURE_WHEEL
+    static = result.metadata["static_wheel_loads"]
+    return max(static, key=static.get) + ".load"
+
+
 def case_metrics(result, modal) -> dict:
     """Everything the summary, the figures and the comparison need from one run on ``modal``."""
     fs = result.sampling_rate
@@ -59,6 +68,8 @@ def case_metrics(result, modal) -> dict:
     out["ovl_min"] = float(min(ovl))
     out["x_ovl_max"] = float(x[int(np.argmax(ovl))])
     # the peak over the static wheel load on a flat road (the load at t = 0 equals it only on a flat start)
-    static = result.metadata["static_wheel_loads"][FIGURE_WHEEL.removesuffix(".load")]
-    out["wheel_load_daf"] = float(result[FIGURE_WHEEL].max() / static)
+    wheel = figure_wheel(result)
+    static = result.metadata["static_wheel_loads"][wheel.removesuffix(".load")]
+    out["wheel_load_daf"] = float(result[wheel].max() / static)
+    out["figure_wheel"] = wheel
     return out

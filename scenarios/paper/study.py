@@ -18,11 +18,11 @@ from threadpoolctl import threadpool_limits
 
 from ..engines import run
 from .cases import CASES, VARIANTS, StudySettings, modal_bridge, scenario
-from .metrics import FIGURE_WHEEL, case_metrics
+from .metrics import case_metrics, figure_wheel
 from .tables import SCALARS, write_comparison, write_summary
 
 #: Histories kept (every second sample) for the figures.
-SERIES = (FIGURE_WHEEL, "Node11.acceleration", "Node74.acceleration", "V1.acceleration", "V2.acceleration")
+SERIES = ("Node11.acceleration", "Node74.acceleration", "V1.acceleration", "V2.acceleration")
 
 
 def _reduce(variant: str, settings: StudySettings) -> str:
@@ -46,6 +46,8 @@ def _crossing(case: str, settings: StudySettings, seed: int, results_dir: str | 
         r.save(Path(results_dir) / f"{case}_seed{seed}.npz")
     m = case_metrics(r, sc.bridge)
     keep = {k: r[k][::2].tolist() for k in SERIES}
+    keep["wheel"] = r[figure_wheel(r)][::2].tolist()
+    keep["wheel_name"] = figure_wheel(r).removesuffix(".load")
     keep["A1_G1.dynamic"] = (r["A1_G1.reaction"] - r["A1_G1.reaction_quasistatic"])[::2].tolist()
     keep["time"] = r.time[::2].tolist()
     keep["fs"] = r.sampling_rate
@@ -91,10 +93,16 @@ def run_study(
     checks = write_comparison(out, summary, settings)
     write_figures(out, summary, series, settings)
     (out / "study.json").write_text(
-        json.dumps({"settings": asdict(settings), "summary": summary, "conclusions": checks}, indent=1)
+        json.dumps({"settings": _describe(settings), "summary": summary, "conclusions": checks}, indent=1)
     )
     progress(f"study done in {time.perf_counter() - t0:.1f} s; wrote {out}")
     return summary
+
+
+def _describe(settings: StudySettings) -> dict:
+    out = asdict(settings)
+    out["vehicle"] = type(settings.truck()).__name__ if settings.vehicle is not None else "paper_truck"
+    return out
 
 
 def _aggregate(samples: list[dict]) -> dict:

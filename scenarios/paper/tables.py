@@ -75,7 +75,8 @@ def write_summary(out: Path, summary: dict, settings) -> None:
     )
     n = summary[CASES[0]]["samples"]
     lines = [
-        f"Paper study: truck at {3.6 * settings.speed:.0f} km/h, step {settings.step_size:g} s, modes up to "
+        f"Paper study: {'truck' if settings.vehicle is None else type(settings.vehicle).__name__} at "
+        f"{3.6 * settings.speed:.4g} km/h, step {settings.step_size:g} s, modes up to "
         f"{settings.cutoff_hz} Hz, {n} roughness sample(s) from seed {settings.seed}"
         + (" (mean, with the standard deviation in brackets)" if n > 1 else "")
         + ".",
@@ -118,8 +119,9 @@ def write_comparison(out: Path, summary: dict, settings) -> list[dict]:
     lines += [
         "",
         f"Settings: step {settings.step_size:g} s, modes up to {settings.cutoff_hz} Hz, "
-        f"{settings.samples} roughness sample(s) from seed {settings.seed}, truck at y = "
-        f"{settings.lateral_position} m.",
+        f"{settings.samples} roughness sample(s) from seed {settings.seed}, "
+        f"{'paper truck' if settings.vehicle is None else type(settings.vehicle).__name__} at "
+        f"{3.6 * settings.speed:.4g} km/h, y = {settings.lateral_position} m.",
     ]
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
     return checks

@@ -4,6 +4,7 @@ convergence study and their plots. Nothing here knows a particular bridge."""
 from .convergence import converged_choice, convergence_markdown, convergence_study
 from .integrator_report import Row, integrator_report, report_csv, report_markdown
 from .metrics import KINDS, MetricKind, check_metric, evaluate, is_level, metric_errors, parse_metric, unit
+from .summary import summary_rows
 
 __all__ = [
     "KINDS",
@@ -20,5 +21,6 @@ __all__ = [
     "parse_metric",
     "report_csv",
     "report_markdown",
+    "summary_rows",
     "unit",
 ]
