@@ -393,3 +393,17 @@ def test_the_truck_starts_in_static_equilibrium_on_the_profile(paper_modal, engi
     # the same linear solve in both places; Exudyn stores its node coordinates exactly
     np.testing.assert_allclose(start, y0, rtol=1e-9, atol=1e-15)
     assert np.abs(y0).max() > 1e-4  # the profile is not flat under the truck: a real test
+
+
+def test_exudyn_console_output_is_captured_into_the_error(beam_modal, capsys):
+    sc = Scenario(
+        bridge=beam_modal,
+        road=Road.smooth(start=-10.0, length=60.0),
+        duration=0.1,
+        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=20.0, name="m")],
+    )
+    with pytest.raises(SolverError, match=r"Exudyn said: DYNAMIC SOLVER FAILED: / The causing system equation"):
+        run(sc, options=ExudynOptions(integrator="rk44"))  # the ffrf-modal form has massless coordinates
+    assert "DYNAMIC SOLVER FAILED" not in capsys.readouterr().out  # nothing printed behind the user's back
+    r = run(sc)
+    assert r.metadata["engine_console"] == []  # a clean run: Exudyn said nothing

@@ -6,7 +6,9 @@ The only module of ``scenarios`` that imports Exudyn.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import time as _time
 from dataclasses import dataclass
 
@@ -122,12 +124,14 @@ class ExudynEngine(Engine):
         mbs.Assemble()
         settings = _settings(exu, integ, options, n_steps, h)
         wall = _time.perf_counter()
-        cause = ""
+        cause, console = "", io.StringIO()
         try:
-            ok = mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, integ.solver))
+            with contextlib.redirect_stdout(console):  # Exudyn writes its messages through sys.stdout
+                ok = mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, integ.solver))
         except Exception as err:  # Exudyn raises on Newton failure and on refused models
             ok, cause = False, f": {err}"
         wall = _time.perf_counter() - wall
+        said = console_summary(console.getvalue())
         data = {k: mbs.GetSensorStoredData(v) for k, v in sensors.items()}
         t = data["q"][:, 0]
         finite = np.all(np.isfinite(data["q"]), axis=1)
@@ -136,7 +140,9 @@ class ExudynEngine(Engine):
             t_fail = float(good[-1]) + h if len(good) else 0.0
             raise SolverError(
                 f"{integ.name}: time integration failed at t = {t_fail:.6g} s (step {int(round(t_fail / h))} of "
-                f"{n_steps}, step size {h:g} s){cause}; try a smaller step_size or another integrator"
+                f"{n_steps}, step size {h:g} s){cause}"
+                + (f"; Exudyn said: {' / '.join(said)}" if said else "")
+                + "; try a smaller step_size or another integrator"
             )
         q, dq, ddq = (data[k][: n_steps + 1, 1:] for k in ("q", "dq", "ddq"))
         series = [[mbs.GetSensorStoredData(k)[: n_steps + 1, 1:] for k in triple] for triple in vsensors]
@@ -154,8 +160,18 @@ class ExudynEngine(Engine):
             options={**dataclasses.asdict(options), "integrator": integ.name},
             versions={"exudyn": exu.__version__},
             wall_time_s=wall,
+            extra={"engine_console": said},
         )
         return make_result(prepared, states, record)
+
+
+def console_summary(text: str) -> list[str]:
+    """Exudyn's console output as its distinct message lines, without banners and hints."""
+    lines = []
+    for line in (s.strip() for s in text.splitlines()):
+        if line and not set(line) <= {"*"} and "showHints" not in line and line not in lines:
+            lines.append(line)
+    return lines
 
 
 def _settings(exu, integ: Integrator, options: ExudynOptions, n_steps: int, h: float):
