@@ -17,9 +17,9 @@ def _axes(ax, n=1, figsize=(8, 3)):
     return axes[0] if n > 1 else axes[0, 0]
 
 
-def plot_history_and_spectrum(time, values, ax=None, label: str = "", unit: str = "m/s$^2$", f_max: float = 50.0):
-    """Time history (left) and its Fourier amplitude spectrum (right): paper Fig. 7.
-    ``ax`` is a pair of axes or None."""
+def plot_history_and_spectrum(time, values, ax=None, label: str = "", unit: str = "m/s$^2$", f_max: float = 100.0):
+    """Time history (left) and its Fourier amplitude spectrum 2|X_k|/N up to ``f_max`` [Hz]
+    (right; a sine of amplitude A reads A): paper Fig. 7. ``ax`` is a pair of axes or None."""
     axes = _axes(ax, 2, figsize=(11, 3))
     t = np.asarray(time, float)
     fs = 1.0 / np.median(np.diff(t))
@@ -30,7 +30,7 @@ def plot_history_and_spectrum(time, values, ax=None, label: str = "", unit: str 
     keep = f <= f_max
     axes[1].plot(f[keep], a[keep], lw=0.7)
     axes[1].set_xlabel("frequency [Hz]")
-    axes[1].set_ylabel(f"Fourier amplitude [{unit}]")
+    axes[1].set_ylabel(f"Fourier amplitude 2|X|/N [{unit}]")
     for a_ in axes:
         a_.grid(True, alpha=0.3)
     return axes
@@ -55,28 +55,72 @@ def plot_band_levels(centres, levels_by_case: dict, ax=None, reference_label: st
     return ax
 
 
-def plot_ovl_along(positions, ovl_by_case: dict, ax=None):
-    """OVL against position along the span for several cases (paper Fig. 11)."""
+def plot_ovl_along(
+    positions, ovl_by_case: dict, ax=None, supports: dict | None = None, reference_label: str = "re 1e-5 m/s$^2$"
+):
+    """OVL against position along the span for several cases (paper Fig. 11). ``supports``
+    maps a label ("A1 (joint)", "P1", ...) to its x [m]: drawn as vertical lines. The legend
+    sits below the data, so that no point (the joint's at x = 0 least of all) is hidden."""
     ax = _axes(ax, figsize=(8, 3.5))
     for case, ovl in ovl_by_case.items():
         ax.plot(positions, ovl, "-o", ms=3, label=case)
+    for name, x in (supports or {}).items():
+        ax.axvline(x, color="0.4", lw=0.8, ls="--")
+        ax.annotate(
+            name,
+            (x, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(2, -10),
+            textcoords="offset points",
+            fontsize=8,
+            color="0.3",
+        )
     ax.set_xlabel("x [m]")
-    ax.set_ylabel("OVL [dB]")
-    ax.legend(fontsize=8)
+    ax.set_ylabel(f"OVL [dB {reference_label}]")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=4, frameon=False)
     ax.grid(True, alpha=0.3)
     return ax
 
 
-def plot_reaction(time, dynamic_by_case: dict, ax=None):
-    """Dynamic component of a reaction against time per case (paper Fig. 12), in kN."""
+def plot_reaction(time, dynamic_by_case: dict, ax=None, window: tuple[float, float] | None = None):
+    """Dynamic component of a reaction against time per case (paper Fig. 12), in kN;
+    ``window`` (t0, t1) [s] limits the time axis (a zoom on the bump event, say)."""
     ax = _axes(ax, figsize=(8, 3))
+    t = np.asarray(time, float)
+    keep = np.ones_like(t, dtype=bool) if window is None else (t >= window[0]) & (t <= window[1])
     for case, dyn in dynamic_by_case.items():
-        ax.plot(time, np.asarray(dyn) / 1e3, lw=0.7, label=case)
+        ax.plot(t[keep], np.asarray(dyn)[keep] / 1e3, lw=0.7 if window is None else 0.9, label=case)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("dynamic reaction [kN]")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="lower right")
     ax.grid(True, alpha=0.3)
     return ax
+
+
+def plot_wheel_loads(time, loads: dict, static: dict, ax=None):
+    """Every wheel load [kN] against time, each with its static load as a dashed line."""
+    ax = _axes(ax, figsize=(9, 3.5))
+    for name, load in loads.items():
+        (line,) = ax.plot(time, np.asarray(load) / 1e3, lw=0.7, label=name)
+        ax.axhline(static[name] / 1e3, color=line.get_color(), ls="--", lw=0.8)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("wheel load [kN] (dashed: static)")
+    ax.legend(fontsize=7, ncol=3, loc="upper left")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def check_labelled(fig) -> None:
+    """``ValueError`` naming the axes of ``fig`` that draw data without both axis labels."""
+    bare = [
+        a.get_title() or f"axes {i}"
+        for i, a in enumerate(fig.axes)
+        if a.get_label() != "<colorbar>"  # a colorbar is labelled along its one axis
+        and (a.lines or a.patches or a.collections)
+        and not (a.get_xlabel() and a.get_ylabel())
+    ]
+    if bare:
+        raise ValueError(f"figure {fig.get_suptitle()!r}: axes without axis labels: {bare}")
 
 
 def plot_rms_bars(rms_by_case: dict, ax=None, unit_scale: float = 1e-3, unit: str = "kN"):
@@ -86,6 +130,7 @@ def plot_rms_bars(rms_by_case: dict, ax=None, unit_scale: float = 1e-3, unit: st
     ax.bar(range(len(names)), [rms_by_case[k] * unit_scale for k in names])
     ax.set_xticks(range(len(names)))
     ax.set_xticklabels(names, rotation=30)
+    ax.set_xlabel("case")
     ax.set_ylabel(f"RMS dynamic reaction [{unit}]")
     ax.grid(True, axis="y", alpha=0.3)
     return ax

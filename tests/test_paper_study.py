@@ -42,7 +42,11 @@ def test_study_writes_every_table_figure_and_result(short_study):
     for name in ("summary.csv", "summary.md", "comparison.md", "study.json"):
         assert (out / name).stat().st_size > 0
     figures = sorted(p.name for p in out.glob("fig*.png"))
-    assert [f[:5] for f in figures] == ["fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13"]
+    expected = ["fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14"]
+    assert [f[:5] for f in figures] == expected
+    # written and not empty; every axis of every figure carries its labels (write_figures checks
+    # each figure before saving it: postproc.plots.check_labelled)
+    assert all((out / f).stat().st_size > 10_000 for f in figures)
     assert len(list((out / "results").glob("*.npz"))) == len(CASES)
     text = (out / "comparison.md").read_text()
     for check in conclusions(summary):  # each conclusion reported once, with the verdict computed for it

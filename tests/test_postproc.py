@@ -209,3 +209,25 @@ def test_iso_weightings_at_the_reference_frequency(name, value):
     ZETLAB frequency-weighting documentation: 4 significant digits, so 0.1 % (measured
     5e-5 for Wb, 1.6e-4 for Wd)."""
     assert pp.weighting(name, 100 / (2 * np.pi)) == pytest.approx(value, rel=1e-3)
+
+
+def test_check_labelled_names_bare_axes():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from postproc import plots
+
+    fig, (a, b) = plt.subplots(1, 2)
+    a.plot([0, 1], [0, 1])
+    a.set_xlabel("x [m]")
+    a.set_ylabel("y [m]")
+    b.plot([0, 1], [1, 0])
+    b.set_title("bare")
+    with pytest.raises(ValueError, match=r"axes without axis labels: \['bare'\]"):
+        plots.check_labelled(fig)
+    b.set_xlabel("t [s]")
+    b.set_ylabel("v [m/s]")
+    plots.check_labelled(fig)
+    plt.close(fig)

@@ -11,6 +11,7 @@ from bridge_ffrf.mode_plots import plot_mode
 from bridge_ffrf.modes import figure5_modes
 from postproc import plots
 
+from ..crossing import DEFAULT_APPROACH_TIME
 from ..road import Road
 from ..road.plots import plot_road_psd
 from .cases import BEARINGS, CASES, modal_bridge
@@ -20,6 +21,7 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
     paths = []
 
     def save(fig, name):
+        plots.check_labelled(fig)  # a figure is read at a glance only if every axis says what it shows
         fig.tight_layout()
         p = out / name
         fig.savefig(p, dpi=100)
@@ -47,18 +49,16 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
 
     for fig_no, bearing in ((8, "PIN"), (9, "ELASTO")):
         chosen = [f"{bearing}-WO-B", f"{bearing}-WR-B", f"{bearing}-WO-NB"]
-        fig, axes = plt.subplots(3, 3, figsize=(13, 7.5), sharex=True)
+        fig, axes = plt.subplots(3, 3, figsize=(13, 7.5), sharex=True, sharey="row")  # cases compared on one scale
         for col, case in enumerate(chosen):
             s = series[case]
             axes[0, col].plot(s["time"], np.array(s["wheel"]) / 1e3, lw=0.7)
             axes[0, col].set_title(case)
             axes[1, col].plot(s["time"], s["Node11.acceleration"], lw=0.6)
             axes[2, col].plot(s["time"], s["Node74.acceleration"], lw=0.6)
-        for row, label in enumerate(
-            (f"load of {s['wheel_name']} [kN]", "Node11 acc. [m/s$^2$]", "Node74 acc. [m/s$^2$]")
-        ):
-            axes[row, 0].set_ylabel(label)
-        for ax in axes[2]:
+        labels = (f"load of {s['wheel_name']} [kN]", "Node11 acc. [m/s$^2$]", "Node74 acc. [m/s$^2$]")
+        for (row, col), ax in np.ndenumerate(axes):
+            ax.set_ylabel(labels[row], fontsize=8 if col else None)
             ax.set_xlabel("time [s]")
         fig.suptitle(f"Fig. {fig_no}: wheel load and deck accelerations, {bearing}")
         save(fig, f"fig{fig_no:02d}_{bearing.lower()}_histories.png")
@@ -85,20 +85,35 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
         fig.suptitle(title)
         save(fig, name)
 
+    supports = {"A1 (joint)": 0.0, "P1": 53.0, "A2 (joint)": 106.0}
     per_bearing(
-        lambda cs, ax: plots.plot_ovl_along(summary[cs[0]]["x_along"], {c: summary[c]["ovl_along"] for c in cs}, ax=ax),
+        lambda cs, ax: plots.plot_ovl_along(
+            summary[cs[0]]["x_along"], {c: summary[c]["ovl_along"] for c in cs}, ax=ax, supports=supports
+        ),
         "Fig. 11: overall vibration level along the centreline",
         "fig11_ovl_along_span.png",
+        figsize=(13, 4.6),
     )
-    per_bearing(
-        lambda cs, ax: plots.plot_reaction(series[cs[0]]["time"], {c: series[c]["A1_G1.dynamic"] for c in cs}, ax=ax),
-        "Fig. 12: dynamic component of the reaction at A1, girder G1",
-        "fig12_reaction_A1_G1.png",
-    )
+    entry = DEFAULT_APPROACH_TIME  # the front axle reaches the A1 joint and its bumps
+    fig, axes = plt.subplots(2, 2, figsize=(13, 6.5), sharey="row")
+    for col, bearing in enumerate(BEARINGS):
+        cs = [c for c in CASES if c.startswith(bearing)]
+        dyn = {c: series[c]["A1_G1.dynamic"] for c in cs}
+        plots.plot_reaction(series[cs[0]]["time"], dyn, ax=axes[0, col])
+        plots.plot_reaction(series[cs[0]]["time"], dyn, ax=axes[1, col], window=(entry - 0.1, entry + 0.5))
+        axes[0, col].set_title(bearing)
+        axes[1, col].set_title(f"{bearing}: the truck over the A1 joint (zoom)")
+    fig.suptitle("Fig. 12: dynamic component of the reaction at A1, girder G1")
+    save(fig, "fig12_reaction_A1_G1.png")
     per_bearing(
         lambda cs, ax: plots.plot_rms_bars({c: summary[c]["rms_dyn_A1_G1"] for c in cs}, ax=ax),
         "Fig. 13: RMS of the dynamic reaction at A1, girder G1",
         "fig13_rms_reactions.png",
         figsize=(11, 3.8),
     )
+
+    s = series["ELASTO-WO-B"]
+    ax = plots.plot_wheel_loads(s["time"], s["wheels"], s["static_wheel_loads"])
+    ax.set_title("every wheel load of the truck, ELASTO-WO-B")
+    save(ax.figure, "fig14_wheel_loads.png")
     return paths

@@ -48,6 +48,8 @@ def _crossing(case: str, settings: StudySettings, seed: int, results_dir: str | 
     keep = {k: r[k][::2].tolist() for k in SERIES}
     keep["wheel"] = r[figure_wheel(r)][::2].tolist()
     keep["wheel_name"] = figure_wheel(r).removesuffix(".load")
+    keep["wheels"] = {c.removesuffix(".load"): r[c][::2].tolist() for c in r.channels if c.endswith(".load")}
+    keep["static_wheel_loads"] = r.metadata["static_wheel_loads"]
     keep["A1_G1.dynamic"] = (r["A1_G1.reaction"] - r["A1_G1.reaction_quasistatic"])[::2].tolist()
     keep["time"] = r.time[::2].tolist()
     keep["fs"] = r.sampling_rate
