@@ -30,3 +30,19 @@ def pin_modal(tmp_path_factory):
 def beam_modal():
     """A 20 m simply supported beam bridge (EI 1e10 N m^2, 1e4 kg/m), 6 modes."""
     return reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False)
+
+
+@pytest.fixture(scope="session")
+def car_crossing(beam_modal):
+    """A 2 t sprung mass crossing the 20 m beam at 15 m/s on the paper road without bumps,
+    observing span1_mid: the small crossing of the sweep, study and export tests."""
+    from scenarios import Road, Scenario, VehiclePass
+    from vehicles import SprungMass
+
+    return Scenario(
+        bridge=beam_modal,
+        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
+        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
+        step_size=1e-3,
+        observe=["span1_mid"],
+    )

@@ -67,14 +67,8 @@ def test_netcdf_round_trip_is_bit_identical_with_units(result, tmp_path):
     assert again.metadata["passes"][0]["name"] == "car"
 
 
-def test_sweep_records_as_csv_and_dataframe(beam_modal, tmp_path):
-    base = Scenario(
-        bridge=beam_modal,
-        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
-        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
-        step_size=2e-3,
-        observe=["span1_mid"],
-    )
+def test_sweep_records_as_csv_and_dataframe(car_crossing, tmp_path):
+    base = car_crossing.with_(step_size=2e-3)
     spec = SweepSpec(base=base, grid={"speed": [10.0, 15.0]}, metrics=("max:car.wheel.load", "dyn-rms:support0"))
     records = sweep(spec, tmp_path / "store", executor="serial", save_results=False, progress=lambda *_: None)
     frame = records_to_dataframe(records)

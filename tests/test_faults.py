@@ -15,9 +15,8 @@ import numpy as np
 import pytest
 
 from bridge_ffrf import ModalBridge, beam_bridge, reduce_bridge
-from scenarios import Result, Road, Scenario, VehiclePass
+from scenarios import Result
 from scenarios.sweep import SweepSpec, load_records, sweep
-from vehicles import SprungMass
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -129,19 +128,9 @@ def test_a_read_only_cache_folder_computes_without_caching(tmp_path):
         assert same_bridge(modal, reduce_bridge(small_model(), n_modes=6, cache=False))
 
 
-def small_spec():
-    base = Scenario(
-        bridge=reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False),
-        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
-        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
-        step_size=2e-3,
-        observe=["span1_mid"],
-    )
-    return SweepSpec(base=base, grid={"road_seed": [1, 2, 3]}, metrics=("max:car.wheel.load",), name="faults")
-
-
-def test_a_store_with_a_truncated_record_resumes(tmp_path):
-    spec = small_spec()
+def test_a_store_with_a_truncated_record_resumes(tmp_path, car_crossing):
+    base = car_crossing.with_(step_size=2e-3)
+    spec = SweepSpec(base=base, grid={"road_seed": [1, 2, 3]}, metrics=("max:car.wheel.load",), name="faults")
     first = sweep(spec, tmp_path, executor="serial", save_results=False, progress=lambda *_: None)
     record = tmp_path / "cases" / "00001.json"
     record.write_text(record.read_text()[:25])  # a record cut short

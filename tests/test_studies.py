@@ -67,22 +67,14 @@ def test_integrator_report_with_named_metrics_on_any_bridge():
         integrator_report(sc, ["newmark"], [1e-3], 5e-4, PAPER_METRICS, progress=lambda *_: None)
 
 
-def test_sweep_metrics_equal_postproc_on_the_saved_result(tmp_path):
+def test_sweep_metrics_equal_postproc_on_the_saved_result(tmp_path, car_crossing):
     """The registry's level, reaction and wheel-load metrics from a sweep are the numbers
     postproc gives on the Result the sweep saved (the same functions: equal to the last bit)."""
     import postproc
-    from bridge_ffrf import beam_bridge
     from scenarios import Result
     from scenarios.sweep import SweepSpec, sweep
-    from vehicles import SprungMass
 
-    base = Scenario(
-        bridge=reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10), n_modes=6, cache=False),
-        road=Road.paper(seed=0, bumps=False, start=-10.0, length=60.0),
-        passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=15.0, name="car")],
-        step_size=1e-3,
-        observe=["span1_mid"],
-    )
+    base = car_crossing
     names = (
         "vl:span1_mid.acceleration",
         "vl-meter:span1_mid.acceleration",
