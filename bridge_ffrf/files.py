@@ -3,13 +3,17 @@ file and the problem instead of raising a library's internal error.
 
 A write goes to ``.<name>.<pid>.<random>.tmp`` in the target's folder and is renamed over the
 target only when complete, so readers never see a partial file, concurrent writers never share
-a temporary name, and a failed write (a full disk) removes its temporary file and raises.
+a temporary name, and a failed write (a full disk) removes its temporary file and raises. A process killed outright
+(``SIGKILL``, power loss) cannot clean up: its temporary file stays until the next writer of that
+folder calls :func:`remove_stale_temporaries`, which deletes the temporary files of processes that
+no longer run on this machine.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import zipfile
 from collections.abc import Iterable
@@ -20,6 +24,43 @@ import numpy as np
 
 def _temporary(path: Path) -> Path:
     return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
+
+
+_TEMPORARY = re.compile(r"^\..+\.(\d+)\.[0-9a-f]{8}\.tmp$")
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # somebody else's live process
+        return True
+    return True
+
+
+def remove_stale_temporaries(folder) -> list[Path]:
+    """Delete the temporary files that writers killed before finishing left in ``folder``
+    (not its sub-folders); return the paths removed.
+
+    A temporary file is stale when the process id in its name no longer runs on this machine;
+    files of live writers are left alone, and so are files that cannot be deleted (a read-only
+    folder): they are not returned. A folder shared between machines (NFS) is not
+    safe to clean this way: there a process id says nothing.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        return []
+    removed = []
+    for path in folder.iterdir():
+        match = _TEMPORARY.match(path.name)
+        if match and not _running(int(match.group(1))):
+            try:
+                path.unlink(missing_ok=True)
+            except OSError:
+                continue
+            removed.append(path)
+    return removed
 
 
 def _write_atomic(path, write) -> Path:

@@ -24,6 +24,7 @@ import scipy.sparse.linalg as spla
 
 from . import validation
 from .assembly import CONSTRAINT, SPRING, SystemMatrices, assemble, bearing_reactions, solve_static
+from .files import remove_stale_temporaries
 from .modal import ModalBridge
 from .model import BridgeModel
 
@@ -204,6 +205,7 @@ def reduce_bridge(
     if cache:
         folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
         path = folder / f"modal-{_cache_key(model, settings)}.npz"
+        remove_stale_temporaries(folder)  # left by a reduction killed while writing
         cached = _read_cache(path)
         if cached is not None:
             return cached

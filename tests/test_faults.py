@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from bridge_ffrf import ModalBridge, beam_bridge, reduce_bridge
+from bridge_ffrf.files import remove_stale_temporaries
 from scenarios import Result
 from scenarios.sweep import SweepSpec, load_records, sweep
 
@@ -153,6 +154,17 @@ run_study(Path(sys.argv[1]), settings, progress=lambda m: print(m, flush=True))
 """
 
 
+def test_stale_temporaries_of_dead_writers_are_removed_and_live_ones_kept(tmp_path):
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    stale = tmp_path / f".r.npz.{int(dead.stdout)}.0123abcd.tmp"
+    live = tmp_path / f".r.npz.{os.getpid()}.0123abcd.tmp"
+    other = tmp_path / "notes.tmp"  # not one of ours
+    for p in (stale, live, other):
+        p.write_text("x")
+    assert remove_stale_temporaries(tmp_path) == [stale]
+    assert not stale.exists() and live.exists() and other.exists()
+
+
 def test_a_study_killed_half_way_then_rerun_completes(tmp_path):
     out = tmp_path / "paper"
     env = {**os.environ, "VBI_CACHE_DIR": str(tmp_path / "cache")}
@@ -169,9 +181,13 @@ def test_a_study_killed_half_way_then_rerun_completes(tmp_path):
     time.sleep(0.2)
     for p in (out / "results").glob("*.npz"):  # whatever was written is whole
         Result.load(p)
-    assert not leftovers(out) and not leftovers(tmp_path / "cache")
+    # a write cut by SIGKILL may leave its temporary file (nothing can clean up after SIGKILL) ...
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    for folder in (out, out / "results", tmp_path / "cache"):  # ... as if killed in each folder
+        (folder / f".x.npz.{int(dead.stdout)}.0123abcd.tmp").write_text("cut short")
     done = subprocess.run([sys.executable, str(script), str(out)], env=env, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
+    assert not leftovers(out) and not leftovers(tmp_path / "cache")  # ... and the rerun removes it
     assert len(list((out / "results").glob("*.npz"))) == 8
     summary = json.loads((out / "study.json").read_text())["summary"]
     assert len(summary) == 8 and all(np.isfinite(s["ovl_max"]) for s in summary.values())

@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from bridge_ffrf.files import remove_stale_temporaries, write_text_atomic
+
 from ..engines import run
 from .cases import CASES, VARIANTS, StudySettings, modal_bridge, scenario
 from .metrics import case_metrics, figure_wheel
@@ -71,6 +73,8 @@ def run_study(
     results_dir = out / "results"
     if save_results:
         results_dir.mkdir(exist_ok=True)
+    for folder in (out, results_dir):  # what a study killed outright left behind
+        remove_stale_temporaries(folder)
     t0 = time.perf_counter()
     jobs = [(c, settings.seed + k) for k in range(settings.samples) for c in CASES]
     per_case: dict[str, list[dict]] = {c: [] for c in CASES}
@@ -94,8 +98,9 @@ def run_study(
     write_summary(out, summary, settings)
     checks = write_comparison(out, summary, settings)
     write_figures(out, summary, series, settings)
-    (out / "study.json").write_text(
-        json.dumps({"settings": _describe(settings), "summary": summary, "conclusions": checks}, indent=1)
+    write_text_atomic(
+        out / "study.json",
+        json.dumps({"settings": _describe(settings), "summary": summary, "conclusions": checks}, indent=1),
     )
     progress(f"study done in {time.perf_counter() - t0:.1f} s; wrote {out}")
     return summary

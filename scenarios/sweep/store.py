@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import scipy
 
-from bridge_ffrf.files import write_text_atomic
+from bridge_ffrf.files import remove_stale_temporaries, write_text_atomic
 
 from .spec import SweepSpec
 
@@ -40,6 +40,8 @@ def _versions() -> dict[str, str]:
 def prepare_store(spec: SweepSpec, store: Path) -> list[tuple[str, dict]]:
     """Create (or reopen) the store of ``spec``; refuses a store that holds another sweep."""
     (store / "cases").mkdir(parents=True, exist_ok=True)
+    for folder in (store, store / "cases"):  # what a sweep killed outright left behind
+        remove_stale_temporaries(folder)
     manifest = store / "manifest.json"
     cases = spec.cases()
     if manifest.exists():
