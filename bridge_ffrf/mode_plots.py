@@ -44,10 +44,14 @@ def plot_mode(modal: ModalBridge, mode: int, ax=None, scale: float | None = None
     return ax
 
 
-def write_modes_report(modals: dict[str, ModalBridge], out_dir, modes=None) -> list:
-    """Write ``frequencies.csv``, ``frequencies.md`` and one PNG of mode shapes per
-    variant into ``out_dir``: ``modes`` (1-based), default ``figure5_modes``, the
-    paper's Fig. 5. Returns the written paths."""
+def write_modes_report(modals: dict[str, ModalBridge], out_dir, modes=None, models: dict | None = None) -> list:
+    """Write ``frequencies.csv``, ``frequencies.md`` and per variant two PNGs of mode shapes
+    (``modes_<name>.png`` the vertical component over the plan, ``modes3d_<name>.png`` in 3-D
+    with all translations) into ``out_dir``: ``modes`` (1-based), default ``figure5_modes``,
+    the paper's Fig. 5. ``models`` (name -> ``BridgeModel``) adds a 3-D mesh view
+    ``mesh_<name>.png`` of each. Returns the written paths."""
+    from .mesh_plots import plot_mesh_3d, plot_mode_3d
+
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -71,4 +75,19 @@ def write_modes_report(modals: dict[str, ModalBridge], out_dir, modes=None) -> l
         fig.savefig(path, dpi=110)
         plt.close(fig)
         written.append(path)
+        rows = (len(shown) + 1) // 2
+        fig = plt.figure(figsize=(14, 2.6 * rows))
+        for i, k in enumerate(shown):
+            plot_mode_3d(m, k, ax=fig.add_subplot(rows, 2, i + 1, projection="3d"))
+        fig.suptitle(f"{name}: mode shapes in 3-D (all translations)")
+        fig.tight_layout()
+        written.append(out / f"modes3d_{name}.png")
+        fig.savefig(written[-1], dpi=100)
+        plt.close(fig)
+    for name, model in (models or {}).items():
+        ax = plot_mesh_3d(model)
+        ax.figure.tight_layout()
+        written.append(out / f"mesh_{name}.png")
+        ax.figure.savefig(written[-1], dpi=100)
+        plt.close(ax.figure)
     return written

@@ -2,7 +2,14 @@
 bearing reactions. Arrays in, arrays out; plotting lives in ``postproc.plots``."""
 
 from .bands import band_levels, third_octave_bands
-from .levels import ISO_REFERENCE, JIS_REFERENCE, overall_level, overall_level_along, vibration_level
+from .levels import (
+    ISO_REFERENCE,
+    JIS_REFERENCE,
+    overall_level,
+    overall_level_along,
+    running_vibration_level,
+    vibration_level,
+)
 from .reactions import ReactionSummary, reaction_summary
 from .spectra import fourier_spectrum, welch_psd
 from .weighting import WEIGHTINGS, frequency_response, weighting, weighting_sos
@@ -18,6 +25,7 @@ __all__ = [
     "overall_level",
     "overall_level_along",
     "reaction_summary",
+    "running_vibration_level",
     "third_octave_bands",
     "vibration_level",
     "weighting",

@@ -45,8 +45,38 @@ def vibration_level(
         y = weighted_record(x, fs, weighting)
         return float(10 * np.log10(np.mean(y**2) / a0**2))
     validation.positive("vibration_level", "time_constant", time_constant, "s")
+    _, levels = running_vibration_level(x, fs, weighting, reference, time_constant)
+    return float(levels.max())
+
+
+def running_vibration_level(
+    signal_,
+    fs: float,
+    weighting: str = "jis-vertical",
+    reference: float = JIS_REFERENCE,
+    time_constant: float = METER_TIME_CONSTANT,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The running vibration level VL(t) = 10 log10(a_w,tau^2(t) / a0^2) [dB] a level meter
+    shows (JIS C 1510: exponential averaging, tau = 0.63 s), over the record followed by 5
+    time constants of silence.
+
+    Returns
+    -------
+    t : (n,) array
+        [s] from the first sample, at the sampling interval 1/fs.
+    levels : (n,) array
+        [dB re ``reference``]; -inf where the running mean square is still zero.
+    """
+    x = as_signal(signal_)
+    fs = as_rate(fs)
+    a0 = as_reference(reference)
+    get_weighting(weighting)
+    validation.positive("running_vibration_level", "time_constant", time_constant, "s")
     y = weighted_record(x, fs, weighting, tail=5 * time_constant)
-    return float(10 * np.log10(running_mean_square(y, fs, time_constant).max() / a0**2))
+    ms = running_mean_square(y, fs, time_constant)
+    with np.errstate(divide="ignore"):
+        levels = 10 * np.log10(ms / a0**2)
+    return np.arange(len(levels)) / fs, levels
 
 
 def overall_level(levels_db) -> float:
@@ -56,7 +86,8 @@ def overall_level(levels_db) -> float:
         raise ValueError(
             f"overall_level.levels_db must be a non-empty array of levels [dB] (-inf for an empty band), got {levels}"
         )
-    return float(10 * np.log10(np.sum(10 ** (levels / 10))))
+    with np.errstate(divide="ignore"):  # every band empty (a node held still): -inf dB, silence
+        return float(10 * np.log10(np.sum(10 ** (levels / 10))))
 
 
 def overall_level_along(

@@ -110,6 +110,75 @@ def plot_wheel_loads(time, loads: dict, static: dict, ax=None):
     return ax
 
 
+def plot_deck_contour(
+    xy,
+    quads,
+    values,
+    ax=None,
+    label: str = "OVL [dB re 1e-5 m/s$^2$]",
+    limits: tuple[float, float] | None = None,
+    supports: dict | None = None,
+):
+    """Filled contour of a nodal quantity over the deck plan (the OVL over the whole deck, say).
+
+    ``xy`` (n, 2) node positions [m], ``quads`` (n_q, 4) deck quadrilaterals (node indices),
+    ``values`` (n,) per node; ``limits`` (lo, hi) a shared colour scale for compared cases;
+    ``supports`` maps a label to its x [m], drawn as dashed lines across the deck.
+    """
+    import matplotlib.tri as mtri
+
+    ax = _axes(ax, figsize=(9, 2.6))
+    xy = np.asarray(xy, float)
+    quads = np.asarray(quads, int)
+    values = np.asarray(values, float)
+    if np.isnan(values).any() or np.isposinf(values).any():
+        raise ValueError("plot_deck_contour.values must be numbers or -inf, got NaN or +inf")
+    if not np.isfinite(values).any():
+        raise ValueError("plot_deck_contour.values has no finite value to draw")
+    tri = mtri.Triangulation(xy[:, 0], xy[:, 1], np.vstack([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]))
+    finite = values[np.isfinite(values)]
+    lo, hi = (finite.min(), finite.max()) if limits is None else limits
+    from matplotlib.ticker import MaxNLocator
+
+    levels = MaxNLocator(20).tick_values(lo, hi)
+    cs = ax.tricontourf(tri, np.clip(values, levels[0], levels[-1]), levels=levels, cmap="magma_r")
+    ax.figure.colorbar(cs, ax=ax, label=label, shrink=0.9)
+    for name, x in (supports or {}).items():
+        ax.axvline(x, color="0.2", lw=0.8, ls="--")
+        ax.annotate(
+            name,
+            (x, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(2, 2),
+            textcoords="offset points",
+            fontsize=7,
+            color="0.2",
+        )
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    return ax
+
+
+def plot_running_level(time, levels_by_case: dict, ax=None, reference_label: str = "re 1e-5 m/s$^2$"):
+    """The running vibration level VL(t) [dB] of a level meter (JIS C 1510, 0.63 s) per case,
+    each with its maximum (the meter's reading) as a dotted line."""
+    ax = _axes(ax, figsize=(8, 3))
+    t = np.asarray(time, float)
+    for case, vl in levels_by_case.items():
+        vl = np.asarray(vl, float)
+        (line,) = ax.plot(t, vl, lw=0.9, label=f"{case} (max {np.nanmax(vl):.1f} dB)")
+        ax.axhline(np.nanmax(vl), color=line.get_color(), ls=":", lw=0.8)
+    finite = np.concatenate([np.asarray(v, float)[np.isfinite(v)] for v in levels_by_case.values()])
+    if finite.size:
+        ax.set_ylim(max(finite.min(), finite.max() - 60), finite.max() + 3)  # 60 dB below the peak is silence
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"VL(t), 0.63 s [dB {reference_label}]")
+    ax.legend(fontsize=7, loc="lower center")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
 def check_labelled(fig) -> None:
     """``ValueError`` naming the axes of ``fig`` that draw data without both axis labels."""
     bare = [
@@ -117,7 +186,7 @@ def check_labelled(fig) -> None:
         for i, a in enumerate(fig.axes)
         if a.get_label() != "<colorbar>"  # a colorbar is labelled along its one axis
         and (a.lines or a.patches or a.collections)
-        and not (a.get_xlabel() and a.get_ylabel())
+        and not (a.get_xlabel() and a.get_ylabel() and (not hasattr(a, "get_zlabel") or a.get_zlabel()))
     ]
     if bare:
         raise ValueError(f"figure {fig.get_suptitle()!r}: axes without axis labels: {bare}")

@@ -16,12 +16,13 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     from bridge_ffrf.mode_plots import write_modes_report
 
     chosen = args.variant or list(VARIANTS)
-    modals = {}
+    modals, models = {}, {}
     for i, name in enumerate(chosen, 1):
         t0 = time.perf_counter()
         bearings, section = VARIANTS[name]
+        models[name] = paper_bridge(bearings, section)
         modals[name] = reduce_bridge(
-            paper_bridge(bearings, section),
+            models[name],
             n_modes=args.n_modes,
             guyan=not args.full,
             cache=not args.no_cache,
@@ -31,7 +32,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
             f"{modals[name].frequencies_hz[-1]:.2f} Hz highest ({time.perf_counter() - t0:.2f} s)",
             flush=True,
         )
-    written = write_modes_report(modals, args.out)
+    written = write_modes_report(modals, args.out, models=models)
     print((args.out / "frequencies.md").read_text())
     for path in written:
         print(f"wrote {path}")

@@ -42,6 +42,8 @@ def test_vbi_road_and_modes(tmp_path):
     assert (tmp_path / "road" / "road_psd.png").exists()
     assert main(["modes", "--variant", "PIN-WO", "--n-modes", "25", "--out", str(tmp_path / "modes")]) == 0
     assert "| 1 |" in (tmp_path / "modes" / "frequencies.md").read_text()
+    for name in ("modes_PIN-WO.png", "modes3d_PIN-WO.png", "mesh_PIN-WO.png"):  # plan, 3-D modes, 3-D mesh
+        assert (tmp_path / "modes" / name).stat().st_size > 10_000, name
 
 
 def test_vbi_run_set_changes_the_scenario_and_prints_a_table(tmp_path, capsys):

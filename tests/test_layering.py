@@ -17,6 +17,7 @@ PACKAGES = ("bridge_ffrf", "vehicles", "postproc", "scenarios")
 EXUDYN_MODULES = {"bridge_ffrf.exudyn_body", "vehicles.exudyn_build", "scenarios.engines.exudyn_engine"}
 PLOTTING_MODULES = {
     "bridge_ffrf.mode_plots",
+    "bridge_ffrf.mesh_plots",
     "postproc.plots",
     "scenarios.road.plots",
     "scenarios.studies.plots",

@@ -12,7 +12,9 @@ Channel names, units and signs (the same for every engine):
   (lift-off; always 1 when ``Scenario.tyre_lift_off`` is False, the tyre then pulls instead);
 - ``<bearing>.reaction`` [N]: vertical force on the bridge, upward positive, self-weight
   included; ``<bearing>.reaction_quasistatic`` [N]: the same with the static wheel loads at
-  their current positions and the bridge at rest (subtract it for the dynamic component).
+  their current positions and the bridge at rest (subtract it for the dynamic component);
+- ``modal.<k>.displacement|acceleration`` [m kg^0.5, m kg^0.5/s^2]: the bridge's modal
+  coordinates (k = 1 ... n_modes, mass-normalised shapes), only with ``Scenario.record_modal``.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ import scipy
 
 from .prepare import Prepared
 from .result import Result
+
+MODAL_UNIT = "m*kg^0.5"  # a modal coordinate of mass-normalised shapes
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,6 +105,9 @@ def expected_channels(scenario) -> dict[str, str]:
             out.update({f"{p.name}.{t.name}.load": "N", f"{p.name}.{t.name}.contact": "-"})
     for b in modal.bearing_names:
         out.update({f"{b}.reaction": "N", f"{b}.reaction_quasistatic": "N"})
+    if scenario.record_modal:
+        for k in range(1, modal.n_modes + 1):
+            out.update({f"modal.{k}.displacement": MODAL_UNIT, f"modal.{k}.acceleration": f"{MODAL_UNIT}/s^2"})
     return out
 
 
@@ -145,6 +152,13 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         units[f"{wname}.load"], units[f"{wname}.contact"] = "N", "-"
     _warn_lift_off(tables.wheels.names, states.time, contact)
     _add_reactions(modal, tables, q, loads, channels, units)
+    if scenario.record_modal:
+        for k in range(modal.n_modes):
+            channels[f"modal.{k + 1}.displacement"], units[f"modal.{k + 1}.displacement"] = q[:, k], MODAL_UNIT
+            channels[f"modal.{k + 1}.acceleration"], units[f"modal.{k + 1}.acceleration"] = (
+                ddq[:, k],
+                f"{MODAL_UNIT}/s^2",
+            )
     if units != expected_channels(scenario):  # the promise every engine keeps (and metrics rely on)
         raise RuntimeError(
             f"channels differ from expected_channels: {sorted(set(units) ^ set(expected_channels(scenario)))}"

@@ -93,6 +93,11 @@ class Scenario:
         ``"flat"``: at rest in the equilibrium of a flat road; on a rough road the vehicle then
         drops onto the profile (the behaviour before ``"profile"``; for comparison). For a
         run-in on the road before the bridge, give ``VehiclePass.start_position``.
+    record_modal : bool
+        Also record the bridge's modal coordinates, channels ``modal.<k>.displacement`` and
+        ``modal.<k>.acceleration`` (k = 1 ... n_modes) [m kg^0.5, m kg^0.5/s^2; mass-normalised
+        shapes], from which the response anywhere on the deck follows after the run
+        (``scenarios.studies.deck_field``). Off by default: n_modes more channels each.
     metadata : dict
         Free-form labels copied into the result's metadata (e.g. ``{"case": "PIN-WO-B"}``).
     """
@@ -106,6 +111,7 @@ class Scenario:
     observe: tuple = ()
     tyre_lift_off: bool = True
     vehicle_start: str = "profile"
+    record_modal: bool = False
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -127,6 +133,7 @@ class Scenario:
             v.number("Scenario", "duration", self.duration, low=self.step_size, low_open=True, unit="s")
         v.nonnegative("Scenario", "tail", self.tail, "s")
         v.flag("Scenario", "tyre_lift_off", self.tyre_lift_off)
+        v.flag("Scenario", "record_modal", self.record_modal)
         v.choice("Scenario", "vehicle_start", self.vehicle_start, VEHICLE_STARTS)
         if not isinstance(self.metadata, dict):
             raise TypeError(f"Scenario.metadata must be a dict, got {type(self.metadata).__name__}")

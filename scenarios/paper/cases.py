@@ -26,6 +26,8 @@ VARIANTS = {f"{b}-{s}": (bearings, s) for b, bearings in BEARINGS.items() for s 
 #: Points the paper reports: Node11 near the A1 joint, Node74 in span 1 (its Figs. 8-10),
 #: V1/V2 the measured points (Fig. 7).
 POINTS = ("Node11", "Node74", "V1", "V2")
+#: Points whose running vibration level (JIS 0.63 s meter) the figures show.
+RUNNING_VL = ("Node11", "Node74")
 BEARING_NAMES = ("A1_G1", "A1_G2", "P1_G1", "P1_G2", "A2_G1", "A2_G2")
 #: Paper Fig. 11: OVL ranges along the span [dB].
 PAPER_OVL = {
@@ -135,6 +137,7 @@ def scenario(case: str, settings: StudySettings, seed: int) -> Scenario:
         step_size=settings.step_size,
         duration=settings.duration,
         observe=centreline(modal)[0] + ("V1", "V2") + BEARING_NAMES,
+        record_modal=True,  # for the OVL over the whole deck
         metadata={"case": case},
     )
 

@@ -7,14 +7,15 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from bridge_ffrf.mode_plots import plot_mode
+from bridge_ffrf import paper_bridge
+from bridge_ffrf.mesh_plots import plot_mesh_3d, plot_mode_3d
 from bridge_ffrf.modes import figure5_modes
 from postproc import plots
 
 from ..crossing import DEFAULT_APPROACH_TIME
 from ..road import Road
 from ..road.plots import plot_road_psd
-from .cases import BEARINGS, CASES, modal_bridge
+from .cases import BEARINGS, CASES, RUNNING_VL, modal_bridge
 
 
 def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path]:
@@ -28,12 +29,16 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
         plt.close(fig)
         paths.append(p)
 
+    ax = plot_mesh_3d(paper_bridge("elastomeric", "WR"))
+    ax.figure.suptitle("Fig. 4: the FE model, ELASTO-WR (blocks on the end cross beams)")
+    save(ax.figure, "fig04_mesh.png")
+
     modal = modal_bridge("ELASTO-WO-B", settings)
     modes = figure5_modes(modal)
-    fig, axes = plt.subplots(len(modes), 1, figsize=(9, 2.2 * len(modes)), squeeze=False)
-    for ax, k in zip(axes[:, 0], modes, strict=True):
-        plot_mode(modal, k, ax=ax)
-    fig.suptitle("Fig. 5: mode shapes, ELASTO-WO")
+    fig = plt.figure(figsize=(14, 2.6 * ((len(modes) + 1) // 2)))
+    for i, k in enumerate(modes):
+        plot_mode_3d(modal, k, ax=fig.add_subplot((len(modes) + 1) // 2, 2, i + 1, projection="3d"))
+    fig.suptitle("Fig. 5: mode shapes in 3-D, all translations, ELASTO-WO")
     save(fig, "fig05_modes.png")
 
     ax = plot_road_psd(Road.paper(seed=settings.seed))
@@ -116,4 +121,43 @@ def write_figures(out: Path, summary: dict, series: dict, settings) -> list[Path
     ax = plots.plot_wheel_loads(s["time"], s["wheels"], s["static_wheel_loads"])
     ax.set_title("every wheel load of the truck, ELASTO-WO-B")
     save(ax.figure, "fig14_wheel_loads.png")
+
+    # the OVL over the whole deck, one colour scale for the eight cases
+    xy, quads = modal.node_xyz[:, :2], modal.deck_shells
+    every = np.concatenate([summary[c]["ovl_deck"] for c in CASES])
+    every = every[np.isfinite(every)]  # a pin bearing's node does not move: -inf dB
+    fig, axes = plt.subplots(len(CASES) // 2, 2, figsize=(15, 1.9 * len(CASES) // 2 + 1))
+    for ax, case in zip(axes.T.ravel(), CASES, strict=True):
+        plots.plot_deck_contour(
+            xy, quads, summary[case]["ovl_deck"], ax=ax, limits=(every.min(), every.max()), supports=supports
+        )
+        ax.set_title(case, fontsize=9)
+    fig.suptitle("Fig. 15: overall vibration level over the whole deck (JIS vertical, dB re 1e-5 m/s$^2$)")
+    save(fig, "fig15_ovl_deck.png")
+
+    fig, axes = plt.subplots(2, 2, figsize=(13, 6.5), sharex=True, sharey=True)
+    for col, bearing in enumerate(BEARINGS):
+        for row, node in enumerate(RUNNING_VL):
+            cs = [c for c in CASES if c.startswith(bearing)]
+            plots.plot_running_level(
+                series[cs[0]]["vl_time"], {c: series[c][f"{node}.vl_running"] for c in cs}, ax=axes[row, col]
+            )
+            axes[row, col].set_title(f"{bearing}, {node}", fontsize=9)
+    fig.suptitle("Fig. 16: running vibration level VL(t) of a JIS C 1510 meter (0.63 s)")
+    save(fig, "fig16_running_vl.png")
+
+    dofs = list(series["ELASTO-WO-B"]["body"])
+    fig, axes = plt.subplots(len(dofs), 1, figsize=(10, 2.4 * len(dofs) + 0.5), sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    names = {"z": "bounce [m/s$^2$]", "ry": "pitch [rad/s$^2$]", "rx": "roll [rad/s$^2$]"}
+    for ax, dof in zip(axes, dofs, strict=True):
+        for case in ("ELASTO-WO-B", "ELASTO-WO-NB", "PIN-WO-B"):
+            ax.plot(series[case]["time"], series[case]["body"][dof], lw=0.7, label=case)
+        ax.set_ylabel(f"body {names.get(dof, dof)}")
+        ax.set_xlabel("time [s]")
+        ax.grid(True, alpha=0.3)
+    axes[0].axvline(entry, color="0.4", ls="--", lw=0.8)
+    axes[0].legend(fontsize=8, ncol=3, loc="upper right")
+    fig.suptitle("Fig. 17: the vehicle body's accelerations (dashed: front axle at the A1 joint)")
+    save(fig, "fig17_vehicle_body.png")
     return paths

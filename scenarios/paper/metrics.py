@@ -11,6 +11,7 @@ import numpy as np
 
 import postproc
 
+from ..studies.deck_field import deck_levels
 from ..studies.metrics import evaluate
 from .cases import BEARING_NAMES, POINTS, centreline
 
@@ -60,6 +61,7 @@ def case_metrics(result, modal) -> dict:
             bands[node] = lv.tolist()
     out: dict = {"ovl_along": ovl, "x_along": [float(v) for v in x], "band_centres": centres.tolist()}
     out["band_levels"] = bands
+    out["ovl_deck"] = deck_levels(result, modal).tolist()  # every node, from the modal accelerations
     values = evaluate(result, SCALAR_METRICS.values())
     out.update({column: values[name] for column, name in SCALAR_METRICS.items()})
     out["ovl_Node11"] = ovl[names.index("Node11")]

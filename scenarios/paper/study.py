@@ -16,10 +16,11 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+import postproc
 from bridge_ffrf.files import remove_stale_temporaries, write_text_atomic
 
 from ..engines import run
-from .cases import CASES, VARIANTS, StudySettings, modal_bridge, scenario
+from .cases import CASES, RUNNING_VL, VARIANTS, StudySettings, modal_bridge, scenario
 from .metrics import case_metrics, figure_wheel
 from .tables import SCALARS, write_comparison, write_summary
 
@@ -53,6 +54,16 @@ def _crossing(case: str, settings: StudySettings, seed: int, results_dir: str | 
     keep["wheels"] = {c.removesuffix(".load"): r[c][::2].tolist() for c in r.channels if c.endswith(".load")}
     keep["static_wheel_loads"] = r.metadata["static_wheel_loads"]
     keep["A1_G1.dynamic"] = (r["A1_G1.reaction"] - r["A1_G1.reaction_quasistatic"])[::2].tolist()
+    first_body = sc.passes[0].vehicle.model().coordinates[0][0]  # the sprung body (the truck's "body")
+    keep["body"] = {
+        dof: r[f"truck.{body}.{dof}.acceleration"][::2].tolist()
+        for body, dof in sc.passes[0].vehicle.model().coordinates
+        if body == first_body
+    }
+    for node in RUNNING_VL:  # the level meter's reading, from the full-rate record
+        t_vl, vl = postproc.running_vibration_level(r[f"{node}.acceleration"], r.sampling_rate)
+        keep[f"{node}.vl_running"] = vl[::10].tolist()
+        keep["vl_time"] = t_vl[::10].tolist()
     keep["time"] = r.time[::2].tolist()
     keep["fs"] = r.sampling_rate
     return case, seed, m, keep
@@ -67,6 +78,7 @@ def run_study(
     """Run every case (x samples) on ``settings.workers`` processes; write tables, figures,
     comparison; return the aggregated metrics by case."""
     from .figures import write_figures
+    from .report import write_report
 
     settings = StudySettings() if settings is None else settings
     out.mkdir(parents=True, exist_ok=True)
@@ -97,7 +109,8 @@ def run_study(
     summary = {c: _aggregate(per_case[c]) for c in CASES}
     write_summary(out, summary, settings)
     checks = write_comparison(out, summary, settings)
-    write_figures(out, summary, series, settings)
+    figures = write_figures(out, summary, series, settings)
+    write_report(out, figures)
     write_text_atomic(
         out / "study.json",
         json.dumps({"settings": _describe(settings), "summary": summary, "conclusions": checks}, indent=1),
@@ -119,9 +132,10 @@ def _aggregate(samples: list[dict]) -> dict:
         out[k] = float(v.mean())
         out[f"{k}_std"] = float(v.std(ddof=1)) if len(v) > 1 else 0.0
     first = samples[0]
-    for k in ("ovl_along", "x_along", "band_centres", "band_levels"):
+    for k in ("ovl_along", "ovl_deck", "x_along", "band_centres", "band_levels"):
         out[k] = first[k]
     if len(samples) > 1:
-        out["ovl_along"] = np.mean([s["ovl_along"] for s in samples], axis=0).tolist()
+        for k in ("ovl_along", "ovl_deck"):
+            out[k] = np.mean([s[k] for s in samples], axis=0).tolist()
     out["samples"] = len(samples)
     return out

@@ -2,6 +2,7 @@
 convergence study and their plots. Nothing here knows a particular bridge."""
 
 from .convergence import converged_choice, convergence_markdown, convergence_study
+from .deck_field import deck_field, deck_levels, modal_history
 from .integrator_report import Row, integrator_report, report_csv, report_markdown
 from .metrics import KINDS, MetricKind, check_metric, evaluate, is_level, metric_errors, parse_metric, unit
 from .summary import summary_rows
@@ -12,12 +13,15 @@ __all__ = [
     "Row",
     "check_metric",
     "converged_choice",
+    "deck_field",
+    "deck_levels",
     "convergence_markdown",
     "convergence_study",
     "evaluate",
     "integrator_report",
     "is_level",
     "metric_errors",
+    "modal_history",
     "parse_metric",
     "report_csv",
     "report_markdown",

@@ -1,0 +1,120 @@
+"""3-D views (matplotlib) of a bridge's FE mesh and of its mode shapes with every component.
+
+Every function takes ``ax=None`` (then makes a 3-D axes) and returns the axes; nothing is
+shown or saved. Vertical scales are exaggerated where said, so that a 100 m bridge with a 3 m
+girder stays readable; the exaggeration is stated in the title.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
+from .modal import ModalBridge
+from .model import BridgeModel
+from .modes import label_modes
+
+#: colours of the member families of a mesh view
+_FAMILY_COLOURS = {"shell": "0.8", "beam": "tab:blue", "support": "tab:red"}
+
+
+def _axes3d(ax, figsize=(11, 5)):
+    if ax is None:
+        fig = plt.figure(figsize=figsize)
+        ax = fig.add_subplot(projection="3d")
+    if not hasattr(ax, "set_zlabel"):
+        raise TypeError("ax must be a 3-D axes (fig.add_subplot(projection='3d'))")
+    return ax
+
+
+def _label(ax, z_scale: float) -> None:
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]" if z_scale == 1 else f"z [m] (x{z_scale:g})")
+
+
+def _box(ax, points: np.ndarray) -> None:
+    """Equal scales on the three axes, each axis at least (1, 0.3, 0.2) of the longest, so that a
+    long deck stays legible and a small motion is not stretched to fill its axis."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    span = np.maximum(hi - lo, (hi - lo).max() * np.array([1.0, 0.3, 0.2]))
+    centre = (lo + hi) / 2
+    ax.set_xlim(centre[0] - span[0] / 2, centre[0] + span[0] / 2)
+    ax.set_ylim(centre[1] - span[1] / 2, centre[1] + span[1] / 2)
+    ax.set_zlim(centre[2] - span[2] / 2, centre[2] + span[2] / 2)
+    ax.set_box_aspect(span)
+    ax.locator_params(nbins=5)
+    ax.view_init(elev=35, azim=-62)
+
+
+def plot_mesh_3d(model: BridgeModel, ax=None, z_scale: float = 3.0):
+    """The FE mesh in 3-D: deck shells (grey), beam members at their eccentric axes (blue,
+    with rigid links to the deck nodes), bearings as red markers at their offset points.
+
+    ``z_scale`` [-] exaggerates the vertical so that girder depth and offsets are visible.
+    """
+    if not isinstance(model, BridgeModel):
+        raise TypeError(f"plot_mesh_3d.model must be a BridgeModel, got {type(model).__name__}")
+    ax = _axes3d(ax)
+    xyz = np.asarray(model.node_xyz, float) * [1.0, 1.0, z_scale]
+    if len(model.shell_nodes):
+        quads = xyz[model.shell_nodes]
+        ax.add_collection3d(Poly3DCollection(quads, facecolor="0.85", edgecolor="0.55", lw=0.3, alpha=0.6))
+    if len(model.beam_nodes):
+        off = np.asarray(model.beam_offsets, float) * [1.0, 1.0, z_scale]
+        a = xyz[model.beam_nodes[:, 0]] + off[:, 0]
+        b = xyz[model.beam_nodes[:, 1]] + off[:, 1]
+        ax.add_collection3d(Line3DCollection(np.stack([a, b], axis=1), colors=_FAMILY_COLOURS["beam"], lw=1.0))
+        links = [(xyz[n], p) for n, p in zip(model.beam_nodes[:, 0], a, strict=True) if np.linalg.norm(xyz[n] - p)]
+        if links:
+            ax.add_collection3d(Line3DCollection(links, colors="0.6", lw=0.3))
+    if model.supports:
+        pts = np.array([xyz[s.node] + np.asarray(s.offset, float) * [1.0, 1.0, z_scale] for s in model.supports])
+        ax.scatter(*pts.T, color=_FAMILY_COLOURS["support"], marker="^", s=25, depthshade=False)
+    _box(ax, np.vstack([xyz] + ([pts] if model.supports else [])))
+    _label(ax, z_scale)
+    ax.set_title(
+        f"{model.name}: {len(model.node_xyz)} nodes, {len(model.shell_nodes)} shells, "
+        f"{len(model.beam_nodes)} beams, {len(model.supports)} bearings"
+    )
+    return ax
+
+
+def plot_mode_3d(modal: ModalBridge, mode: int, ax=None, scale: float | None = None):
+    """Mode ``mode`` (1-based) as the deformed deck in 3-D with all three translations,
+    coloured by the magnitude of the displacement; the undeformed deck in grey.
+
+    ``scale`` [m per unit of the largest translation] defaults to 8 % of the bridge length, so
+    that vertical, lateral (sway) and longitudinal modes all show.
+    """
+    if not isinstance(modal, ModalBridge):
+        raise TypeError(f"plot_mode_3d.modal must be a ModalBridge, got {type(modal).__name__}")
+    if not 1 <= mode <= modal.n_modes:
+        raise ValueError(f"plot_mode_3d.mode must lie in 1..{modal.n_modes}, got {mode!r}")
+    ax = _axes3d(ax)
+    xyz = np.asarray(modal.node_xyz, float)
+    u = np.asarray(modal.mode_shapes[:, :3, mode - 1], float)
+    peak = np.abs(u).max()
+    u = u / peak if peak > 0 else u
+    scale = 0.08 * max(np.ptp(xyz[:, 0]), np.ptp(xyz[:, 1]), 1.0) if scale is None else float(scale)
+    moved = xyz + scale * u
+    size = np.linalg.norm(u, axis=1)
+    cmap = plt.get_cmap("viridis")
+    if len(modal.deck_shells):
+        ax.add_collection3d(Poly3DCollection(xyz[modal.deck_shells], facecolor="none", edgecolor="0.75", lw=0.3))
+        colours = cmap(size[modal.deck_shells].mean(axis=1) / max(size.max(), 1e-300))
+        ax.add_collection3d(Poly3DCollection(moved[modal.deck_shells], facecolors=colours, edgecolor="0.3", lw=0.2))
+    else:
+        line = modal.deck_line if len(modal.deck_line) else np.arange(len(xyz))
+        ax.plot(*xyz[line].T, color="0.7", lw=0.8)
+        ax.plot(*moved[line].T, color=cmap(0.8), lw=1.5)
+    _box(ax, np.vstack([xyz, moved]))
+    _label(ax, 1.0)
+    dominant = "xyz"[int(np.argmax(np.abs(u).sum(axis=0)))]
+    ax.set_title(
+        f"mode {mode}: {modal.frequencies_hz[mode - 1]:.2f} Hz ({label_modes(modal)[mode - 1]}; "
+        f"mostly {dominant}; largest translation drawn {scale:.3g} m)",
+        fontsize=9,
+    )
+    return ax
