@@ -49,8 +49,10 @@ class PaperBridgeAssumptions:
         E_c = 31 GPa for sigma_ck = 40 N/mm^2 and nu = 1/6; density 2500 kg/m^3
         (24.5 kN/m^3, prestressed concrete).
     cross_beam_every : int
-        Intermediate cross beams at every ``cross_beam_every``-th deck station
-        (2 -> 6.625 m spacing; two-girder bridges use 5-10 m).
+        Intermediate cross beams every ``cross_beam_every`` deck elements (2 -> 6.625 m
+        spacing; two-girder bridges use 5-10 m): ``girder_bridge``'s ``CrossBeams.spacing``
+        of that many element lengths, so round(53 m / spacing) equal bays per span, each
+        cross beam at the nearest station (every 2nd station for the default).
     intermediate_cross_beam : tuple of float
         (web height, web t, flange width, flange t) [m] of the intermediate cross beams:
         a rolled-size I 1200 x 12 with 300 x 19 flanges, at girder mid-depth, not composite

@@ -145,6 +145,11 @@ class ModalBridge:
         return len(self.frequencies_hz)
 
     @property
+    def lanes(self) -> dict[str, tuple[float, float]]:
+        """Traffic lanes of the FE model: name -> (y of the centre, width) [m] (may be empty)."""
+        return {k: (float(v[0]), float(v[1])) for k, v in self.metadata.get("lanes", {}).items()}
+
+    @property
     def omega(self) -> np.ndarray:
         """Circular natural frequencies [rad/s]."""
         return 2 * np.pi * self.frequencies_hz

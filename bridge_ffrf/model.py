@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from . import model_schema
+from . import model_schema, validation
 from .parts import BeamSection, Material, ShellSection, Support, _positive
 
 
@@ -29,6 +29,13 @@ def _frozen_array(values: Any, dtype: Any, shape_tail: tuple[int, ...], what: st
         raise ValueError(f"BridgeModel.{what} must have shape (n, {shape_tail}), got {arr.shape}")
     arr.setflags(write=False)
     return arr
+
+
+def _lane(name: str, value: Any) -> tuple[float, float]:
+    if not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise ValueError(f"BridgeModel.lanes[{name!r}] must be (y of its centre, width) [m], got {value!r}")
+    y = validation.number("BridgeModel", f"lanes[{name!r}] y", value[0], unit="m")
+    return float(y), float(validation.positive("BridgeModel", f"lanes[{name!r}] width", value[1], "m"))
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,6 +66,7 @@ class BridgeModel:
     node_sets: Mapping[str, tuple[int, ...]] = field(default_factory=dict)
     restraints: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
     gravity: float = 9.80665
+    lanes: Mapping[str, tuple[float, float]] = field(default_factory=dict)  # name -> (y centre, width) [m]
 
     def fingerprint(self) -> str:
         """SHA-256 of the canonical JSON description: equal models, equal keys."""
@@ -99,6 +107,7 @@ class BridgeModel:
         set_(self, "beam_sections", dict(self.beam_sections))
         set_(self, "shell_sections", dict(self.shell_sections))
         set_(self, "node_sets", {k: tuple(int(i) for i in v) for k, v in self.node_sets.items()})
+        set_(self, "lanes", {str(k): _lane(k, v) for k, v in dict(self.lanes).items()})
         self._validate()
 
     def _validate(self) -> None:

@@ -41,7 +41,8 @@ z up. Node DOFs: (ux, uy, uz, rx, ry, rz).
                 "x": k, "y": k, "z": k,      # per direction: spring [N/m] | "fixed" | "free"
                 "rx": k, "ry": k, "rz": k}], # rotations: spring [N*m/rad] | "fixed" | "free"
   "node_sets": {name: [i, ...]},
-  "restraints": [[i, dof], ...]              # DOFs held at zero (no reaction reported)
+  "restraints": [[i, dof], ...],             # DOFs held at zero (no reaction reported)
+  "lanes": {name: {"y": m, "width": m}}      # optional: traffic lanes, centre y and width
 }
 """
 
@@ -52,7 +53,7 @@ def model_to_dict(model) -> dict[str, Any]:
     def kind(v: float | str) -> float | str:
         return v if isinstance(v, str) else float(v)
 
-    return {
+    out = {
         "schema": SCHEMA_NAME,
         "version": SCHEMA_VERSION,
         "name": model.name,
@@ -97,6 +98,9 @@ def model_to_dict(model) -> dict[str, Any]:
         "node_sets": {k: list(v) for k, v in model.node_sets.items()},
         "restraints": model.restraints.tolist(),
     }
+    if model.lanes:  # optional: a model without lanes keeps the description (and fingerprint) it had
+        out["lanes"] = {k: {"y": y, "width": w} for k, (y, w) in model.lanes.items()}
+    return out
 
 
 def model_from_dict(data: Mapping[str, Any], cls):
@@ -163,4 +167,5 @@ def _from_dict(data, cls):
         node_sets={k: tuple(v) for k, v in data["node_sets"].items()},
         restraints=_table("restraints", data.get("restraints", []), (2,), int),
         gravity=float(data["gravity"]),
+        lanes={k: (v["y"], v["width"]) for k, v in data.get("lanes", {}).items()},
     )

@@ -264,6 +264,8 @@ def reduce_bridge(
         "numpy": np.__version__,
         "scipy": _scipy_version(),
     }
+    if model.lanes:
+        metadata["lanes"] = {k: list(v) for k, v in model.lanes.items()}
     modal = ModalBridge(
         name=model.name,
         node_names=model.node_names,

@@ -1,0 +1,81 @@
+"""The masses of a ``girder_bridge``: its members, the overlay by tributary area, and the
+non-structural rest on the girder lines (given, or closing a target weight)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import validation
+
+OWNER = "girder_bridge"
+
+
+def lumped_mass(
+    xyz,
+    shells,
+    shell_sec,
+    shell_sections,
+    beams,
+    beam_nodes,
+    offsets,
+    beam_sections,
+    materials,
+    overlay,
+    extra_per_length,
+    target,
+    gravity,
+    length,
+    girder_nodes,
+    n_along,
+    n_girders,
+) -> np.ndarray:
+    """Overlay by tributary area plus the non-structural rest along the girder lines [kg per node]."""
+    tributary = np.zeros(len(xyz))
+    for quad in shells:
+        p = xyz[quad]
+        tributary[quad] += 0.5 * np.linalg.norm(np.cross(p[2] - p[0], p[3] - p[1])) / 4
+    pavement = overlay.thickness * overlay.density * tributary if overlay is not None else np.zeros(len(xyz))
+    if target is None:
+        rest = extra_per_length * length
+    else:
+        target = validation.positive(OWNER, "target_weight_per_length", target, "N/m")
+        structural = structural_mass(
+            xyz, shells, shell_sec, shell_sections, beam_nodes, [b[2] for b in beams], offsets, beam_sections, materials
+        )
+        blocks = sum(
+            materials["concrete"].density * beam_sections["block"].area * np.linalg.norm(xyz[b[1]] - xyz[b[0]])
+            for b in beams
+            if b[2] == "block"
+        )
+        built = structural - blocks if blocks else structural
+        extra = target * length / gravity - built
+        if extra < 0:
+            raise ValueError(
+                f"{OWNER}: the modelled members weigh {built * gravity / length / 1e3:.1f} kN/m, more "
+                f"than target_weight_per_length = {target / 1e3:.1f} kN/m"
+            )
+        rest = extra - pavement.sum()
+        if rest < 0:
+            raise ValueError(
+                f"{OWNER}: members and overlay weigh more than target_weight_per_length = {target / 1e3:.1f} kN/m"
+            )
+    share = np.zeros(len(xyz))
+    share[girder_nodes] = np.tile(np.r_[0.5, np.ones(n_along - 2), 0.5], n_girders)
+    return pavement + rest * share / share.sum()
+
+
+def structural_mass(
+    xyz, shells, shell_sec, shell_sections, beam_nodes, beam_sec, offsets, beam_sections, materials
+) -> float:
+    """Mass [kg] of every shell and beam member of a mesh (without lumped masses)."""
+    total = 0.0
+    for quad, sec in zip(shells, shell_sec, strict=False):
+        p = xyz[quad]
+        area = 0.5 * np.linalg.norm(np.cross(p[2] - p[0], p[3] - p[1]))
+        s = shell_sections[sec]
+        total += materials[s.material].density * s.thickness * area
+    for (i, j), sec, off in zip(beam_nodes, beam_sec, offsets, strict=False):
+        s = beam_sections[sec]
+        length = np.linalg.norm(xyz[j] + off[1] - xyz[i] - off[0])
+        total += (materials[s.material].density * s.area + s.extra_mass_per_length) * length
+    return total
