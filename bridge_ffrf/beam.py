@@ -23,6 +23,8 @@ def beam_bridge(
     bearings: str | float = "pin",
     EA: float | None = None,
     planar: bool = True,
+    width: float = 0.0,
+    torsion: tuple[float, float] | None = None,
     name: str = "beam_bridge",
 ) -> BridgeModel:
     """A continuous beam along x on supports at the span ends.
@@ -45,8 +47,18 @@ def beam_bridge(
         Axial stiffness [N]; default ``1e6 * EI / max(span)**2`` puts axial modes far above
         the bending modes of interest (1e4 put one beside the 4th bending mode).
     planar : bool
-        Hold lateral displacement and the rotations about x and z at every node, so
-        that only vertical-plane motion remains (no lateral or torsional modes).
+        Hold lateral displacement and the rotation about z at every node, and the rotation
+        about x too unless ``torsion`` is given, so that only vertical-plane motion (and the
+        twist) remains: no lateral modes.
+    width : float
+        [m] the deck the beam stands for, centred on it: wheels within +/- width / 2 are on
+        the deck, and an eccentric wheel at y also twists the beam (``bridge_ffrf.deck``).
+        0 (default): a line, on which only centred wheels stand.
+    torsion : (GJ, polar_mass) or None
+        Torsional stiffness GJ [N*m^2] and mass moment of inertia about the axis per length
+        rho*Ip [kg*m^2/m]; the supports then hold the twist (fork supports), and a simply
+        supported span twists at f_n = (n / 2L) sqrt(GJ / (rho Ip)). ``None``: no torsion
+        (with ``planar``, the twist is held at every node).
 
     Returns
     -------
@@ -71,10 +83,28 @@ def beam_bridge(
         vertical = float(bearings)
     EA = 1e6 * EI / max(spans) ** 2 if EA is None else EA
     _positive("beam_bridge", "EA", EA)
+    validation.nonnegative("beam_bridge", "width", width, "m")
+    if torsion is not None:
+        if not isinstance(torsion, (tuple, list)) or len(torsion) != 2:
+            raise ValueError(f"beam_bridge.torsion must be (GJ [N*m^2], rho*Ip [kg*m^2/m]) or None, got {torsion!r}")
+        GJ = validation.positive("beam_bridge", "torsion GJ", torsion[0], "N*m^2")
+        polar = validation.positive("beam_bridge", "torsion rho*Ip", torsion[1], "kg*m^2/m")
 
     E = 1.0e10  # any modulus: the section carries EI and EA
-    section = BeamSection(material="beam", area=EA / E, Iy=EI / E, Iz=EI / E, J=2 * EI / E)
-    material = Material(E=E, nu=0.3, density=mass_per_length / section.area)
+    nu = 0.3
+    area = EA / E
+    density = mass_per_length / area
+    if torsion is None:
+        section = BeamSection(material="beam", area=area, Iy=EI / E, Iz=EI / E, J=2 * EI / E)
+    else:  # J from GJ; Iy + Iz = rho*Ip / rho carries the polar inertia (lumped mass: rho (Iy + Iz) L / 2)
+        iz = polar / density - EI / E
+        if not iz > 0:
+            raise ValueError(
+                f"beam_bridge.torsion: rho*Ip = {polar:g} kg*m^2/m is below the bending part rho*Iy = "
+                f"{density * EI / E:g} kg*m^2/m the section already carries; give a larger polar inertia or EA"
+            )
+        section = BeamSection(material="beam", area=area, Iy=EI / E, Iz=iz, J=GJ / (E / (2 * (1 + nu))))
+    material = Material(E=E, nu=nu, density=density)
 
     ne = int(elements_per_span)
     x = [0.0]
@@ -96,11 +126,12 @@ def beam_bridge(
             x=FIXED if k == 0 else FREE,
             y=FREE if planar else FIXED,
             z=vertical,
-            rx=FREE if planar else FIXED,
+            rx=FIXED if torsion is not None or not planar else FREE,
         )
         for k, node in enumerate(support_nodes)
     )
-    restraints = np.array([[i, d] for i in range(n) for d in (1, 3, 5)], int) if planar else np.zeros((0, 2), int)
+    held = (1, 5) if torsion is not None else (1, 3, 5)
+    restraints = np.array([[i, d] for i in range(n) for d in held], int) if planar else np.zeros((0, 2), int)
     return BridgeModel(
         name=name,
         node_names=names,
@@ -121,6 +152,7 @@ def beam_bridge(
         supports=supports,
         node_sets=node_sets,
         restraints=restraints,
+        deck_width=float(width),
     )
 
 

@@ -4,16 +4,19 @@ Plate decks (``paper_bridge``): the bilinear shape functions of the 4-node deck 
 containing the point (the paper's distribution vector Psi, Eq. 3), on a structured grid of
 axis-parallel rectangles. Beam bridges: the cubic Hermite shape functions of the deck-line
 element, using the nodes' deflections and rotations (dw/dx = -ry), so the deflection
-under a wheel and its slope are continuous. Off the deck (approach, run-out) a point has
-no rows: the road there is rigid.
+under a wheel and its slope are continuous; a point at y off the line also moves with the
+twist, y times the linearly interpolated rotation rx (uz = y rx for a small rotation about
+x), so an eccentric wheel loads bending and torsion. Off the deck (approach, run-out) a point
+has no rows: the road there is rigid.
 
 On a Guyan-reduced beam bridge, the Hermite rows load the rotational DOFs, which Guyan
 condenses statically without their load term: the sum of the reactions under a point load
 inside an element is then off by 12 % at 5 m elements and 0.9 % at 2 m (measured, two 20 m
-spans); ``reduce_bridge(..., guyan=False)`` is exact. Plate decks load translations only.
+spans). ``reduce_bridge`` therefore keeps beam bridges whole by default (``guyan="auto"``),
+which is exact. Plate decks load translations only.
 
-Rows are sparse: for each point, 4 entries (node, dof, weight, d weight / dx), dof 2 = uz
-and 4 = ry, so that ``w(x, y) = sum weight * u[node, dof]``.
+Rows are sparse: for each point, k entries (node, dof, weight, d weight / dx) with dof 2 = uz,
+3 = rx and 4 = ry (k = 4 on a plate, 6 on a beam), so that ``w(x, y) = sum weight * u[node, dof]``.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from .modal import ModalBridge
 
 @dataclass(frozen=True, eq=False)
 class DeckRows:
-    """Shape-function rows of n points: arrays (n, 4)."""
+    """Shape-function rows of n points: arrays (n, k)."""
 
     nodes: np.ndarray
     dofs: np.ndarray
@@ -42,7 +45,7 @@ class DeckRows:
         n_nodes, n_dof, m = mode_shapes.shape
         flat = mode_shapes.reshape(n_nodes * n_dof, m)
         cols = (self.nodes * n_dof + self.dofs).ravel()
-        rows = np.repeat(np.arange(len(self.nodes)), 4)
+        rows = np.repeat(np.arange(len(self.nodes)), self.nodes.shape[1])
         shape = (len(self.nodes), n_nodes * n_dof)
         W = sp.csr_matrix((self.weights.ravel(), (rows, cols)), shape=shape)
         dW = sp.csr_matrix((self.dweights_dx.ravel(), (rows, cols)), shape=shape)
@@ -85,7 +88,9 @@ class DeckInterpolator:
             self.kind = "beam"
             self.line = line[order]
             self.xs = xyz[self.line, 0]
-            self.ys = np.array([xyz[self.line, 1].min(), xyz[self.line, 1].max()])
+            half = float(modal.metadata.get("deck_width", 0.0)) / 2
+            self.ys = np.array([xyz[self.line, 1].min() - half, xyz[self.line, 1].max() + half])
+            self.y_line = float(np.mean(xyz[self.line, 1]))
 
     @property
     def x_range(self) -> tuple[float, float]:
@@ -100,10 +105,11 @@ class DeckInterpolator:
         x = np.atleast_1d(np.asarray(x, float))
         y = np.broadcast_to(np.asarray(y, float), x.shape)
         n = len(x)
-        nodes = np.zeros((n, 4), int)
-        dofs = np.full((n, 4), 2, int)
-        w = np.zeros((n, 4))
-        dw = np.zeros((n, 4))
+        k = 4 if self.kind == "plate" else 6
+        nodes = np.zeros((n, k), int)
+        dofs = np.full((n, k), 2, int)
+        w = np.zeros((n, k))
+        dw = np.zeros((n, k))
         on = (x >= self.xs[0]) & (x <= self.xs[-1])
         i = np.clip(np.searchsorted(self.xs, x, side="right") - 1, 0, len(self.xs) - 2)
         hx = self.xs[i + 1] - self.xs[i]
@@ -117,13 +123,14 @@ class DeckInterpolator:
             dw[:] = np.column_stack([-(1 - t), 1 - t, t, -t]) / hx[:, None]
         else:
             a, b = self.line[i], self.line[i + 1]
-            nodes[:] = np.column_stack([a, a, b, b])
-            dofs[:] = [2, 4, 2, 4]
+            nodes[:] = np.column_stack([a, a, b, b, a, b])
+            dofs[:] = [2, 4, 2, 4, 3, 3]
+            e = y - self.y_line  # eccentricity from the beam axis [m]
             h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
             d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
             # slope dof is dw/dx = -ry: weights on ry carry a minus sign
-            w[:] = np.column_stack([h00, -hx * h10, h01, -hx * h11])
-            dw[:] = np.column_stack([d00 / hx, -d10, d01 / hx, -d11])
+            w[:] = np.column_stack([h00, -hx * h10, h01, -hx * h11, e * (1 - s), e * s])
+            dw[:] = np.column_stack([d00 / hx, -d10, d01 / hx, -d11, -e / hx, e / hx])
         w[~on] = 0.0
         dw[~on] = 0.0
         return DeckRows(nodes, dofs, w, dw)

@@ -67,6 +67,7 @@ class BridgeModel:
     restraints: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
     gravity: float = 9.80665
     lanes: Mapping[str, tuple[float, float]] = field(default_factory=dict)  # name -> (y centre, width) [m]
+    deck_width: float = 0.0  # [m] a beam (deck-line) bridge's deck, centred on the line; 0 for none
 
     def fingerprint(self) -> str:
         """SHA-256 of the canonical JSON description: equal models, equal keys."""
@@ -160,6 +161,7 @@ class BridgeModel:
         if self.restraints.size and (self.restraints[:, 1].min() < 0 or self.restraints[:, 1].max() > 5):
             raise ValueError("BridgeModel.restraints DOF numbers must lie in 0..5")
         _positive("BridgeModel", "gravity", self.gravity)
+        validation.nonnegative("BridgeModel", "deck_width", self.deck_width, "m")
 
     # ------------------------------------------------------------------ lookup
     def node_index(self, name: str) -> int:

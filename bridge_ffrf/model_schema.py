@@ -42,7 +42,8 @@ z up. Node DOFs: (ux, uy, uz, rx, ry, rz).
                 "rx": k, "ry": k, "rz": k}], # rotations: spring [N*m/rad] | "fixed" | "free"
   "node_sets": {name: [i, ...]},
   "restraints": [[i, dof], ...],             # DOFs held at zero (no reaction reported)
-  "lanes": {name: {"y": m, "width": m}}      # optional: traffic lanes, centre y and width
+  "lanes": {name: {"y": m, "width": m}},    # optional: traffic lanes, centre y and width
+  "deck_width": m                            # optional: a beam bridge's deck width (0: a line)
 }
 """
 
@@ -100,6 +101,8 @@ def model_to_dict(model) -> dict[str, Any]:
     }
     if model.lanes:  # optional: a model without lanes keeps the description (and fingerprint) it had
         out["lanes"] = {k: {"y": y, "width": w} for k, (y, w) in model.lanes.items()}
+    if model.deck_width:
+        out["deck_width"] = float(model.deck_width)
     return out
 
 
@@ -168,4 +171,5 @@ def _from_dict(data, cls):
         restraints=_table("restraints", data.get("restraints", []), (2,), int),
         gravity=float(data["gravity"]),
         lanes={k: (v["y"], v["width"]) for k, v in data.get("lanes", {}).items()},
+        deck_width=float(data.get("deck_width", 0.0)),
     )

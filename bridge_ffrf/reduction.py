@@ -145,7 +145,7 @@ def _cache_key(model: BridgeModel, settings: dict) -> str:
 def reduce_bridge(
     model: BridgeModel,
     n_modes: int = 120,
-    guyan: bool = True,
+    guyan: bool | str = "auto",
     damping_ratios: tuple[float, float] = (0.007, 0.007),
     damping_modes: str | Sequence[int] = "vertical",
     cache: bool = True,
@@ -159,9 +159,12 @@ def reduce_bridge(
         The FE bridge.
     n_modes : int
         Number of modes kept (lowest first).
-    guyan : bool
+    guyan : bool or "auto"
         Condense the rotational DOFs onto the translations (the paper's approach);
-        ``False`` solves the full 6-DOF/node model.
+        ``False`` solves the full 6-DOF/node model. ``"auto"`` (default): condense a bridge
+        with a plate deck (its wheels load translations only), keep a beam bridge whole (its
+        wheels load the rotations through the Hermite rows and the torsion, which Guyan would
+        condense without their load term: reactions off by 12 % at 5 m elements).
     damping_ratios : (float, float)
         Rayleigh damping ratios [-] at the two anchor modes (paper: 0.7 % for both).
     damping_modes : "vertical" or (int, int)
@@ -182,7 +185,10 @@ def reduce_bridge(
     if not isinstance(model, BridgeModel):
         raise TypeError(f"reduce_bridge.model must be a BridgeModel, got {type(model).__name__}")
     validation.integer("reduce_bridge", "n_modes", n_modes, low=1)
-    validation.flag("reduce_bridge", "guyan", guyan)
+    if guyan == "auto":
+        guyan = len(model.shell_nodes) > 0
+    if not isinstance(guyan, bool):
+        raise TypeError(f"reduce_bridge.guyan must be True, False or 'auto', got {guyan!r}")
     validation.flag("reduce_bridge", "cache", cache)
     ratios = validation.numbers_("reduce_bridge", "damping_ratios", damping_ratios, low=0.0)
     if len(ratios) != 2 or not all(z < 1 for z in ratios):
@@ -266,6 +272,8 @@ def reduce_bridge(
     }
     if model.lanes:
         metadata["lanes"] = {k: list(v) for k, v in model.lanes.items()}
+    if model.deck_width:
+        metadata["deck_width"] = float(model.deck_width)
     modal = ModalBridge(
         name=model.name,
         node_names=model.node_names,

@@ -85,11 +85,11 @@ def test_truck_wheel_loads_at_rest_equal_table3(paper_modal):
 
 
 def test_reactions_carry_the_weight_once_settled():
-    # the full model (guyan=False) with all but one mode: the Hermite wheel-load distribution
-    # puts moments on rotational DOFs, which Guyan condenses statically (see bridge_ffrf.deck)
-    modal = reduce_bridge(
-        beam_bridge([20.0, 20.0], EI, MASS, 4), n_modes=22, guyan=False, damping_ratios=(0.5, 0.5), cache=False
-    )
+    # a beam bridge is kept whole by default (guyan="auto"), with all but one mode here: the
+    # Hermite wheel-load distribution puts moments on rotational DOFs, which Guyan would
+    # condense statically without them (see bridge_ffrf.deck)
+    modal = reduce_bridge(beam_bridge([20.0, 20.0], EI, MASS, 4), n_modes=22, damping_ratios=(0.5, 0.5), cache=False)
+    assert modal.metadata["guyan"] is False
     vehicle = SprungMass(mass=5e3, stiffness=5e6, damping=2e5)
     sc = Scenario(
         bridge=modal,

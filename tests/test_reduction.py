@@ -54,7 +54,7 @@ def test_rayleigh_anchors_and_ratios(elasto):
 
 def test_modal_reactions_recover_static_reactions():
     model = beam_bridge([20.0, 20.0], 1e10, 1e4, elements_per_span=10)
-    modal = reduce_bridge(model, n_modes=30, cache=False)
+    modal = reduce_bridge(model, n_modes=30, guyan=True, cache=False)  # the premise below
     q = modal.gravity_modal_force / modal.omega**2  # static modal response to self-weight
     gravity = np.zeros((len(modal.node_names), 3))
     gravity[:, 2] = -9.80665 * modal.mass_per_node[:, 2]

@@ -111,8 +111,9 @@ class ContactTables:
         """Vertical nodal forces [N] (n_t, len(nodes)) that the wheel loads put on ``nodes``
         through the deck's shape functions (downward loads: negative)."""
         nt, nw = loads.shape
-        rn = self.rows.nodes.reshape(nt, nw, 4)
-        rw = np.where(self.rows.dofs == 2, self.rows.weights, 0.0).reshape(nt, nw, 4)
+        k = self.rows.nodes.shape[1]
+        rn = self.rows.nodes.reshape(nt, nw, k)
+        rw = np.where(self.rows.dofs == 2, self.rows.weights, 0.0).reshape(nt, nw, k)
         out = np.zeros((nt, len(nodes)))
         for i, node in enumerate(nodes):
             out[:, i] = -np.einsum("twk,tw->t", (rn == node) * rw, loads)
