@@ -12,6 +12,7 @@ with its ``assumptions``; the one Exudyn module, ``exudyn_body``.
 """
 
 from .beam import beam_bridge
+from .exchange import modal_from_modes, read_exchange, write_exchange
 from .girder import girder_bridge
 from .girder_parts import Barrier, CrossBeams, Overlay, PlateGirder, SupportBlocks
 from .modal import ModalBridge
@@ -34,6 +35,9 @@ __all__ = [
     "SupportBlocks",
     "beam_bridge",
     "girder_bridge",
+    "modal_from_modes",
     "paper_bridge",
+    "read_exchange",
     "reduce_bridge",
+    "write_exchange",
 ]
