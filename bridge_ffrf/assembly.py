@@ -106,7 +106,7 @@ def _element_matrices(model: BridgeModel) -> tuple[list[np.ndarray], list[np.nda
     for e, nodes in enumerate(model.shell_nodes):
         sec = model.shell_sections[model.shell_section[e]]
         mat = model.materials[sec.material]
-        k, m = shell_matrices(xyz[nodes], mat.E, mat.nu, mat.density, sec.thickness)
+        k, m = shell_matrices(xyz[nodes], mat.E, mat.nu, mat.density, sec.thickness, sec.drilling_factor)
         dofs.append((6 * nodes[:, None] + np.arange(6)).ravel())
         ks.append(k)
         ms.append(m)

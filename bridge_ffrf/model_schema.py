@@ -30,7 +30,8 @@ z up. Node DOFs: (ux, uy, uz, rx, ry, rz).
                            "Iz": m^4 (lateral bending), "J": m^4 (torsion),
                            "shear_area_y": m^2 | null, "shear_area_z": m^2 | null,
                            "extra_mass_per_length": kg/m}},
-  "shell_sections": {name: {"material": str, "thickness": m}},
+  "shell_sections": {name: {"material": str, "thickness": m,
+                            "drilling_factor": - (optional, default 1e-3: penalty on rz / (G t))}},
   "beams": [{"name": str, "nodes": [i, j] (0-based node indices), "section": str,
              "offset_i": [dx, dy, dz], "offset_j": [...],   # rigid link node -> beam axis [m]
              "orientation": [vx, vy, vz]}],                 # local y = orientation x axis

@@ -71,15 +71,29 @@ class BeamSection:
             raise ValueError(f"BeamSection.extra_mass_per_length must be >= 0, got {self.extra_mass_per_length!r}")
 
 
+DRILLING_FACTOR = 1e-3
+
+
 @dataclass(frozen=True)
 class ShellSection:
-    """Homogeneous plate of a given thickness [m]."""
+    """Homogeneous plate of a given thickness [m].
+
+    ``drilling_factor`` [-] sets the penalty on the in-plane (drilling) rotation rz of the
+    4-node shell, as a fraction of G t (Hughes & Brezzi, CMAME 72, 1989): it gives rz a
+    stiffness without adding any for rigid rotations. The penalty stiffens what couples to rz:
+    on the paper's deck (PIN-WO, where eccentric girders tie into the deck nodes) the first
+    torsional mode is 2.5676 Hz at 1e-5, 2.5702 Hz at the default 1e-3 (+0.10 %), 2.5919 Hz at
+    1e-2 (+0.95 %) and 3.0021 Hz at 1 (+17 %); the first bending mode moves by 1e-6. The default
+    stays within 0.1 % of the penalty-free limit (``tests/test_girder_bridge.py``).
+    """
 
     material: str
     thickness: float
+    drilling_factor: float = DRILLING_FACTOR
 
     def __post_init__(self) -> None:
         _positive("ShellSection", "thickness", self.thickness)
+        _positive("ShellSection", "drilling_factor", self.drilling_factor)
 
 
 FIXED = "fixed"

@@ -118,6 +118,25 @@ def test_paper_bridge_is_a_parameter_set_with_the_same_frequencies():
         np.testing.assert_allclose(f, expected, rtol=0, atol=5e-7)  # the csv's rounding
 
 
+def test_the_drilling_penalty_barely_touches_the_first_torsional_mode():
+    """The deck's drilling penalty (ShellSection.drilling_factor, a fraction of G t) adds
+    stiffness only: the first torsional mode rises with it, and the default 1e-3 stays within
+    0.15 % of the penalty-free limit (1e-5: measured 2.5676 Hz against 2.5702 Hz)."""
+    import dataclasses
+
+    model = paper_bridge("pin", "WO")
+
+    def torsion_hz(factor: float) -> float:
+        sections = {k: dataclasses.replace(v, drilling_factor=factor) for k, v in model.shell_sections.items()}
+        modal = reduce_bridge(dataclasses.replace(model, shell_sections=sections), n_modes=8, cache=False)
+        return float(modal.frequencies_hz[label_modes(modal).index("torsion")])
+
+    f = [torsion_hz(c) for c in (1e-5, 1e-3, 1e-2)]
+    assert f[0] < f[1] < f[2]
+    assert f[1] / f[0] - 1 < 1.5e-3
+    assert f[2] / f[0] - 1 > 5e-3  # a large penalty would stiffen it: the choice matters, and is documented
+
+
 def test_bearings_by_line_and_per_girder():
     model = girder_bridge(
         **EXAMPLE,
