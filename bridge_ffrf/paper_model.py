@@ -57,6 +57,7 @@ def paper_bridge(
     bearings: str = "elastomeric",
     section: str = "WO",
     assumptions: PaperBridgeAssumptions = PAPER_ASSUMPTIONS,
+    refine: int = 1,
 ) -> BridgeModel:
     """The paper's bridge as a ``BridgeModel``: one parameter set of ``girder_bridge``.
 
@@ -71,6 +72,10 @@ def paper_bridge(
         and on P1 (WR), which adds their stiffness and mass.
     assumptions : PaperBridgeAssumptions
         What the paper leaves open.
+    refine : int
+        1: the paper's mesh (Fig. 4). r > 1 splits every deck element into r x r for a
+        convergence study (``vbi modes --refine``): the members, masses and bearings stay where
+        they are, V1 and V2 stay at their points, but node numbers no longer match Fig. 4.
 
     Returns
     -------
@@ -92,7 +97,15 @@ def paper_bridge(
     k = a.pier_flange_factor
     if not k > 0:
         raise ValueError(f"assumptions.pier_flange_factor must be positive, got {k!r}")
+    refine = validation.integer("paper_bridge", "refine", refine, low=1, high=16)
     element = 2 * SPAN / (N_ALONG - 1)
+    fine_y = (
+        ys
+        if refine == 1
+        else np.concatenate(
+            [ys[:1]] + [a + (b - a) * np.arange(1, refine + 1) / refine for a, b in zip(ys[:-1], ys[1:], strict=True)]
+        )
+    )
     try:
         model = girder_bridge(
             spans=(SPAN, SPAN),
@@ -117,15 +130,15 @@ def paper_bridge(
             support_blocks=SupportBlocks(a.block_thickness, a.block_height) if section == "WR" else None,
             steel=Material(a.steel_E, a.steel_nu, a.steel_density),
             concrete=Material(a.concrete_E, a.concrete_nu, a.concrete_density),
-            elements_per_span=(N_ALONG - 1) // 2,
-            deck_lines=tuple(ys - (ys[g1] + ys[g2]) / 2),
+            elements_per_span=refine * (N_ALONG - 1) // 2,
+            deck_lines=tuple(fine_y - (ys[g1] + ys[g2]) / 2),
             gravity=GRAVITY,
             name=f"paper_{bearings}_{section}",
         )
     except ValueError as err:  # name the assumption, not the builder's argument
         raise ValueError(f"paper_bridge with these assumptions: {err}") from None
-    nj = len(ys)
+    nj = len(fine_y)
     node_sets = dict(model.node_sets)
     for label, (i, j) in NAMED_POINTS.items():
-        node_sets[label] = (i * nj + j,)
-    return dataclasses.replace(model, node_sets=node_sets)
+        node_sets[label] = (refine * i * nj + refine * j,)
+    return dataclasses.replace(model, node_sets=node_sets, name=model.name + (f"_refine{refine}" if refine > 1 else ""))

@@ -5,38 +5,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 from pathlib import Path
 
-from .paper.cases import VARIANTS
-
-
-def _cmd_modes(args: argparse.Namespace) -> int:
-    from bridge_ffrf import paper_bridge, reduce_bridge
-    from bridge_ffrf.mode_plots import write_modes_report
-
-    chosen = args.variant or list(VARIANTS)
-    modals, models = {}, {}
-    for i, name in enumerate(chosen, 1):
-        t0 = time.perf_counter()
-        bearings, section = VARIANTS[name]
-        models[name] = paper_bridge(bearings, section)
-        modals[name] = reduce_bridge(
-            models[name],
-            n_modes=args.n_modes,
-            guyan=not args.full,
-            cache=not args.no_cache,
-        )
-        print(
-            f"[{i}/{len(chosen)}] {name}: {args.n_modes} modes, "
-            f"{modals[name].frequencies_hz[-1]:.2f} Hz highest ({time.perf_counter() - t0:.2f} s)",
-            flush=True,
-        )
-    written = write_modes_report(modals, args.out, models=models)
-    print((args.out / "frequencies.md").read_text())
-    for path in written:
-        print(f"wrote {path}")
-    return 0
+from .cli_bridge import add_bridge_commands
+from .cli_files import run_file
 
 
 def _cmd_road(args: argparse.Namespace) -> int:
@@ -63,23 +35,8 @@ def _cmd_road(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_file(path: Path, run_name: str) -> dict:
-    """Run a user's Python file; an error in it becomes one ``ValueError`` naming the file and line."""
-    import runpy
-    import traceback
-
-    if not path.is_file():
-        raise ValueError(f"file {path} does not exist")
-    try:
-        return runpy.run_path(str(path), run_name=run_name)
-    except Exception as err:  # the user's script failed: say where, in one line
-        frames = [f for f in traceback.extract_tb(err.__traceback__) if Path(f.filename) == path]
-        at = f", line {frames[-1].lineno}" if frames else ""
-        raise ValueError(f"{path}{at}: {type(err).__name__}: {err}") from err
-
-
 def _load_scenario(path: Path):
-    namespace = _run_file(path, "vbi_scenario")
+    namespace = run_file(path, "vbi_scenario")
     if "scenario" not in namespace:
         raise ValueError(f"{path} must define a variable named 'scenario' (a scenarios.Scenario)")
     from .crossing import Scenario
@@ -207,7 +164,7 @@ def _vehicle(spec: str | None):
         raise ValueError(
             f"--vehicle must be one of {sorted(VEHICLES)} or a Python file defining 'vehicle', got {spec!r}"
         )
-    namespace = _run_file(path, "vbi_vehicle")
+    namespace = run_file(path, "vbi_vehicle")
     if "vehicle" not in namespace:
         raise ValueError(f"{path} must define a variable named 'vehicle' (e.g. vehicles.QuarterCar(...))")
     return namespace["vehicle"]
@@ -234,7 +191,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from .sweep import SweepSpec, aggregate, sweep
     from .sweep.plots import write_metric_plots
 
-    ns = _run_file(args.spec, "vbi_sweep")
+    ns = run_file(args.spec, "vbi_sweep")
     spec = ns.get("spec")
     if not isinstance(spec, SweepSpec):
         raise ValueError(f"{args.spec} must define 'spec', a scenarios.sweep.SweepSpec")
@@ -268,15 +225,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _parser("vbi", description="Vehicle-bridge interaction on Exudyn.")
     parser.add_argument("--debug", action="store_true", help="show the full traceback of an error")
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser(
-        "modes", allow_abbrev=False, help="frequency table and mode-shape plots of the paper's bridges (Fig. 5)"
-    )
-    p.add_argument("--variant", action="append", choices=list(VARIANTS), help="default: all four")
-    p.add_argument("--n-modes", type=int, default=120)
-    p.add_argument("--full", action="store_true", help="solve the full model instead of Guyan-reduced")
-    p.add_argument("--no-cache", action="store_true", help="neither read nor write the modal cache")
-    p.add_argument("--out", type=Path, default=Path("vbi-output") / "modes")
-    p.set_defaults(func=_cmd_modes)
+    add_bridge_commands(sub)
     p = sub.add_parser(
         "road", allow_abbrev=False, help="a road profile, its PSD against the target (Fig. 6), saved as CSV"
     )

@@ -1,5 +1,7 @@
 """The ``vbi`` command line."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -44,6 +46,26 @@ def test_vbi_road_and_modes(tmp_path):
     assert "| 1 |" in (tmp_path / "modes" / "frequencies.md").read_text()
     for name in ("modes_PIN-WO.png", "modes3d_PIN-WO.png", "mesh_PIN-WO.png"):  # plan, 3-D modes, 3-D mesh
         assert (tmp_path / "modes" / name).stat().st_size > 10_000, name
+
+
+def test_vbi_bridge_reports_any_bridge_and_its_mesh_convergence(tmp_path, capsys):
+    spec = Path(__file__).resolve().parents[1] / "examples" / "three_span_bridge.py"
+    out = tmp_path / "bridge"
+    assert main(["bridge", str(spec), "--n-modes", "10", "--out", str(out), "--no-cache"]) == 0
+    assert "| 1 |" in (out / "frequencies.md").read_text()
+    for name in ("modes_three_span.png", "modes3d_three_span.png", "mesh_three_span.png"):
+        assert (out / name).stat().st_size > 10_000, name
+    assert main(["bridge", str(spec), "--refine", "1", "2", "--n-modes", "6", "--out", str(out), "--no-cache"]) == 0
+    text = (out / "refinement.md").read_text()
+    assert "r = 1 (225 nodes)" in text and "r = 2 (833 nodes)" in text and "--refine 1 2" in text
+    import json
+
+    saved = json.loads((out / "refinement.json").read_text())["three_span_bridge"]  # the numbers, kept
+    assert saved["levels"] == [1, 2] and len(saved["frequencies_hz"][1]) == 6
+    bad = tmp_path / "bad.py"
+    bad.write_text("bridge = 3\n")
+    assert main(["bridge", str(bad), "--out", str(out)]) == 2
+    assert "'bridge' is a int, not a BridgeModel or a function" in capsys.readouterr().err
 
 
 def test_vbi_run_set_changes_the_scenario_and_prints_a_table(tmp_path, capsys):

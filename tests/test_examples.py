@@ -20,7 +20,12 @@ def test_there_are_examples():
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
 def test_example_runs(path, tmp_path):
     namespace = runpy.run_path(str(path), run_name="example")
-    assert "scenario" in namespace or "spec" in namespace, f"{path.name} defines neither 'scenario' nor 'spec'"
+    assert {"scenario", "spec", "bridge"} & set(namespace), f"{path.name} defines no 'scenario', 'spec' or 'bridge'"
+    if "bridge" in namespace:  # a bridge spec for vbi bridge: a function of the refinement
+        from bridge_ffrf import BridgeModel
+
+        coarse, fine = namespace["bridge"](), namespace["bridge"](refine=2)
+        assert isinstance(coarse, BridgeModel) and fine.n_nodes > 3 * coarse.n_nodes
     if "scenario" in namespace:
         sc = namespace["scenario"]
         assert isinstance(sc, Scenario)

@@ -182,3 +182,28 @@ def test_plate_girder_checks_its_plates():
     with pytest.raises(ValueError, match=r"top_flange: thickness 0\.5 m must be less"):
         PlateGirder(web=(2.2, 0.014), top_flange=(0.45, 0.5), bottom_flange=(0.55, 0.035))
     assert GIRDER.depth == pytest.approx(2.26)
+
+
+def test_observed_order_and_richardson_recover_a_known_convergence():
+    from bridge_ffrf.refinement import observed_order
+
+    f = [2.0 + 0.3 * h**2 for h in (1.0, 0.5, 0.25)]  # order 2 towards 2.0
+    p, limit = observed_order(f)
+    assert p == pytest.approx(2.0, rel=1e-12) and limit == pytest.approx(2.0, rel=1e-12)
+    assert np.isnan(observed_order([1.0, 1.1, 1.3])[0])  # changes that grow: no order
+
+
+def test_the_paper_mesh_refines_in_place():
+    coarse, fine = paper_bridge("pin", "WO"), paper_bridge("pin", "WO", refine=2)
+    assert fine.n_nodes == 65 * 13 and fine.name == "paper_pin_WO_refine2"
+    for point in ("V1", "V2"):  # the measured points stay where they are
+        np.testing.assert_array_equal(coarse.node_xyz[coarse.node_index(point)], fine.node_xyz[fine.node_index(point)])
+    assert len(fine.supports) == len(coarse.supports)
+    cross = sorted(n for n in coarse.beam_names if n.startswith("CB_") and n[3].isdigit())
+    x = {n: coarse.node_xyz[coarse.beam_nodes[coarse.beam_names.index(n), 0], 0] for n in cross}
+    x_fine = sorted(
+        fine.node_xyz[fine.beam_nodes[i, 0], 0]
+        for i, n in enumerate(fine.beam_names)
+        if n.startswith("CB_") and n[3].isdigit()
+    )
+    assert sorted(x.values()) == x_fine  # the cross beams too
