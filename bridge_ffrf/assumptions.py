@@ -17,6 +17,7 @@ so both stay at nominal values and the README reports the deviation.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 #: Standard gravity [m/s^2] (ISO 80000-3), used to turn the quoted weights into mass.
@@ -109,6 +110,14 @@ class PaperBridgeAssumptions:
 
 
 PAPER_ASSUMPTIONS = PaperBridgeAssumptions()
+
+#: The parameter set ``python -m bridge_ffrf.calibration`` fitted to the paper's 3.37 Hz first
+#: symmetric bending mode on all four variants (docs/calibration/calibration.md; values rounded
+#: to 5 digits): a dynamic deck modulus 1.13 x the static one, a 1.1 m wall-type barrier instead
+#: of the 0.6 m curb, flanges 1.7 x thicker over P1. ``paper_bridge(calibrated=True)``.
+CALIBRATED_ASSUMPTIONS = dataclasses.replace(
+    PAPER_ASSUMPTIONS, concrete_E=3.4926e10, curb_height=1.1, pier_flange_factor=1.6976
+)
 
 #: Named deck points (1-based paper node numbers n = 1 + 7 i + j, i = 0..32 along the
 #: bridge from A1, j = 0..6 across from y = -5.7 m). Node11 (i = 1, j = 3) is on the

@@ -14,7 +14,7 @@ import dataclasses
 import numpy as np
 
 from . import validation
-from .assumptions import GRAVITY, NAMED_POINTS, PAPER_ASSUMPTIONS, PaperBridgeAssumptions
+from .assumptions import CALIBRATED_ASSUMPTIONS, GRAVITY, NAMED_POINTS, PAPER_ASSUMPTIONS, PaperBridgeAssumptions
 from .girder import girder_bridge
 from .girder_parts import Barrier, CrossBeams, Overlay, PlateGirder, SupportBlocks
 from .model import BridgeModel
@@ -58,6 +58,7 @@ def paper_bridge(
     section: str = "WO",
     assumptions: PaperBridgeAssumptions = PAPER_ASSUMPTIONS,
     refine: int = 1,
+    calibrated: bool = False,
 ) -> BridgeModel:
     """The paper's bridge as a ``BridgeModel``: one parameter set of ``girder_bridge``.
 
@@ -72,6 +73,9 @@ def paper_bridge(
         and on P1 (WR), which adds their stiffness and mass.
     assumptions : PaperBridgeAssumptions
         What the paper leaves open.
+    calibrated : bool
+        Use ``CALIBRATED_ASSUMPTIONS`` (fitted to the paper's 3.37 Hz; ``docs/calibration``)
+        instead of ``assumptions``, which must then be left at its default.
     refine : int
         1: the paper's mesh (Fig. 4). r > 1 splits every deck element into r x r for a
         convergence study (``vbi modes --refine``): the members, masses and bearings stay where
@@ -89,6 +93,11 @@ def paper_bridge(
     validation.choice("paper_bridge", "section", section, SECTIONS)
     if not isinstance(assumptions, PaperBridgeAssumptions):
         raise TypeError(f"paper_bridge.assumptions must be a PaperBridgeAssumptions, got {type(assumptions).__name__}")
+    validation.flag("paper_bridge", "calibrated", calibrated)
+    if calibrated:
+        if assumptions is not PAPER_ASSUMPTIONS:
+            raise ValueError("paper_bridge: give either calibrated=True or your own assumptions, not both")
+        assumptions = CALIBRATED_ASSUMPTIONS
     a = assumptions
     ys = np.asarray(a.deck_y, float)
     if len(ys) != 7 or not np.all(np.diff(ys) > 0) or not np.isclose(ys[-1] - ys[0], WIDTH):
@@ -141,4 +150,5 @@ def paper_bridge(
     node_sets = dict(model.node_sets)
     for label, (i, j) in NAMED_POINTS.items():
         node_sets[label] = (refine * i * nj + refine * j,)
-    return dataclasses.replace(model, node_sets=node_sets, name=model.name + (f"_refine{refine}" if refine > 1 else ""))
+    suffix = ("_calibrated" if calibrated else "") + (f"_refine{refine}" if refine > 1 else "")
+    return dataclasses.replace(model, node_sets=node_sets, name=model.name + suffix)

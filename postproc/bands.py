@@ -8,6 +8,7 @@ from scipy import signal
 import bridge_ffrf.validation as validation
 
 from ._checks import as_rate, as_reference, as_signal
+from .averaging import running_mean_square
 from .weighting import frequency_response, get_weighting
 
 NOMINAL = (
@@ -113,6 +114,7 @@ def band_levels(
     reference: float = 1e-5,
     bands: tuple[float, float] = DEFAULT_BANDS,
     method: str = "fft",
+    time_constant: float = 0.63,
 ):
     """Weighted 1/3-octave band levels of an acceleration record.
 
@@ -128,25 +130,31 @@ def band_levels(
         a0 [m/s^2]: 1e-5 (JIS C 1510, default) or 1e-6 (ISO 8041 / ISO 1683).
     bands : (float, float)
         Nominal centres of the lowest and highest band [Hz]; default 1-100 Hz (21 bands).
-    method : "fft" or "filter"
+    method : "fft", "filter" or "meter"
         "fft": periodogram summation over each band (exact energy bookkeeping), the record
         zero-padded only if needed for the lowest band to hold at least 4 bins. "filter": an 8th-order Butterworth
         band-pass bank (SOS), the record decimated by 2 for bands far below Nyquist, run over
         the record plus a 20 s silent tail so the ringing of the narrow low bands is counted.
+        "meter": the same filter bank, each band's output time-weighted with ``time_constant``
+        (exponential, JIS C 1510: 0.63 s) and its maximum taken: what a level meter with a
+        real-time 1/3-octave analyser holds for a passing vehicle (maximum hold per band).
+    time_constant : float
+        [s], for ``method="meter"``.
 
     Returns
     -------
     centres_hz : (n_bands,) array
         Exact band centres [Hz].
     levels_db : (n_bands,) array
-        10 log10(mean square in band / a0^2) over the record's duration [dB].
+        10 log10(mean square in band / a0^2) over the record's duration [dB] ("meter": of the
+        maximum running mean square).
     """
     x = as_signal(signal_)
     fs = as_rate(fs)
     a0 = as_reference(reference)
     get_weighting(weighting)
     table = third_octave_bands(bands)
-    validation.choice("band_levels", "method", method, ("fft", "filter"))
+    validation.choice("band_levels", "method", method, ("fft", "filter", "meter"))
     _check_bands(fs, table, len(x))
     if method == "fft":
         width = table["upper"][0] - table["lower"][0]
@@ -154,7 +162,8 @@ def band_levels(
     elif method == "filter":
         ms = _filter_bank(x, fs, table, weighting)
     else:
-        raise ValueError(f"unknown method {method!r}; valid: 'fft', 'filter'")
+        validation.positive("band_levels", "time_constant", time_constant, "s")
+        ms = _filter_bank(x, fs, table, weighting, time_constant=time_constant)
     with np.errstate(divide="ignore"):
         return table["centre"], 10 * np.log10(ms / a0**2)
 
@@ -170,7 +179,11 @@ def weighted_record(x: np.ndarray, fs: float, weighting: str, tail: float = 0.0)
     return y[: len(x) + n_tail]
 
 
-def _filter_bank(x: np.ndarray, fs: float, table: dict, weighting: str, order: int = 8, tail: float = 20.0):
+def _filter_bank(
+    x: np.ndarray, fs: float, table: dict, weighting: str, order: int = 8, tail: float = 20.0, time_constant=None
+):
+    """Band mean squares over the record's duration, or with ``time_constant`` [s] the maximum
+    of each band's exponential running mean square."""
     n = len(x)
     y = weighted_record(x, fs, weighting, tail=tail)
     out = np.zeros(len(table["centre"]))
@@ -183,5 +196,8 @@ def _filter_bank(x: np.ndarray, fs: float, table: dict, weighting: str, order: i
             rate /= 2
         sos = signal.butter(order, [table["lower"][i], table["upper"][i]], btype="bandpass", fs=rate, output="sos")
         band = signal.sosfilt(sos, current)
-        out[i] = np.sum(band**2) / rate / (n / fs)  # energy over the record's duration
+        if time_constant is None:
+            out[i] = np.sum(band**2) / rate / (n / fs)  # energy over the record's duration
+        else:
+            out[i] = running_mean_square(band, rate, time_constant).max()
     return out

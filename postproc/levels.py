@@ -7,21 +7,13 @@ import numpy as np
 import bridge_ffrf.validation as validation
 
 from ._checks import as_rate, as_reference, as_signal
+from .averaging import running_mean_square
 from .bands import DEFAULT_BANDS, band_levels, weighted_record
 from .weighting import get_weighting, weighting_sos  # noqa: F401  (re-exported for users)
 
 JIS_REFERENCE = 1e-5  # [m/s^2], a0 of JIS C 1510 (paper Eq. 12: 0.001 Gal)
 ISO_REFERENCE = 1e-6  # [m/s^2], a0 of ISO 8041 / ISO 1683 (0.0001 Gal)
 METER_TIME_CONSTANT = 0.63  # [s], JIS C 1510 vibration level meter
-
-
-def running_mean_square(x_w: np.ndarray, fs: float, time_constant: float) -> np.ndarray:
-    """Exponential running mean square (1/tau) int x^2(xi) exp(-(t - xi)/tau) dxi, discretised
-    exactly for a piecewise-constant x^2: y_n = e^(-dt/tau) y_(n-1) + (1 - e^(-dt/tau)) x_n^2."""
-    from scipy.signal import lfilter
-
-    a = np.exp(-1.0 / (fs * time_constant))
-    return lfilter([1 - a], [1, -a], x_w**2)
 
 
 def vibration_level(

@@ -180,6 +180,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         workers=args.workers,
         speed=args.speed / 3.6,
         vehicle=_vehicle(args.vehicle),
+        bridge=args.bridge,
+        levels=args.levels,
     )
     run_study(args.out, settings, save_results=not args.no_results)
     return 0
@@ -295,6 +297,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--vehicle",
         help=f"vehicle: {', '.join(sorted(VEHICLES))} (default: the paper truck) or a Python file defining 'vehicle'",
+    )
+    p.add_argument(
+        "--bridge",
+        choices=["nominal", "calibrated"],
+        default="nominal",
+        help="nominal (the stated sections, our assumptions; default) or calibrated to the paper's 3.37 Hz",
+    )
+    p.add_argument(
+        "--levels",
+        choices=["record", "meter"],
+        default="record",
+        help="band levels: record (energy over the whole record; default) or meter (max hold of the 0.63 s level)",
     )
     p.add_argument("--no-results", action="store_true", help="do not save every Result (.npz)")
     p.set_defaults(func=_cmd_paper)

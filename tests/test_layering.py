@@ -18,6 +18,7 @@ EXUDYN_MODULES = {"bridge_ffrf.exudyn_body", "vehicles.exudyn_build", "scenarios
 PLOTTING_MODULES = {
     "bridge_ffrf.mode_plots",
     "bridge_ffrf.mesh_plots",
+    "bridge_ffrf.calibration_plots",
     "postproc.plots",
     "scenarios.road.plots",
     "scenarios.studies.plots",

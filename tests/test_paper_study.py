@@ -99,3 +99,23 @@ if __name__ == "__main__":
         summary = run_study(Path(d), SHORT, save_results=False)
     REFERENCE.write_text(json.dumps({c: {m: summary[c][m] for m in SCALARS} for c in CASES}, indent=1) + "\n")
     print(f"wrote {REFERENCE}")
+
+
+def test_the_calibrated_bridge_and_the_meter_convention_reach_the_tables(tmp_path):
+    import dataclasses
+
+    import postproc
+    from scenarios import Result
+
+    settings = dataclasses.replace(SHORT, duration=1.2, bridge="calibrated", levels="meter")
+    meter = run_study(tmp_path, settings, save_results=True, progress=lambda *_: None)
+    text = (tmp_path / "comparison.md").read_text()
+    assert "calibrated bridge, band levels: meter (maximum of each band's 0.63 s" in text
+    r = Result.load(tmp_path / "results" / "ELASTO-WO-B_seed0.npz")
+    assert r.metadata["bridge"]["name"] == "paper_elastomeric_WO_calibrated"
+    _, bands = postproc.band_levels(r["Node11.acceleration"], r.sampling_rate, "jis-vertical", method="meter")
+    assert meter["ELASTO-WO-B"]["ovl_Node11"] == postproc.overall_level(bands)  # the meter's, to the bit
+    _, energy = postproc.band_levels(r["Node11.acceleration"], r.sampling_rate, "jis-vertical")
+    assert meter["ELASTO-WO-B"]["ovl_Node11"] != postproc.overall_level(energy)
+    with pytest.raises(ValueError, match=r"StudySettings\.levels must be one of"):
+        dataclasses.replace(SHORT, levels="peak")

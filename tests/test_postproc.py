@@ -231,3 +231,41 @@ def test_check_labelled_names_bare_axes():
     b.set_ylabel("v [m/s]")
     plots.check_labelled(fig)
     plt.close(fig)
+
+
+def test_meter_band_level_of_a_tone_burst_is_its_closed_form_running_rms_maximum():
+    """A 10 Hz sine of amplitude A for T = 4 s, alone in its band: the exponential running mean
+    square rises as (A^2/2)(1 - exp(-t/tau)) and peaks when the burst ends. Measured +0.067 dB;
+    0.1 dB allows the ripple of the average at 2 f (relative 1/sqrt(1 + (4 pi f tau)^2) = 1.3 %,
+    0.055 dB), the burst's spectral leakage outside the band (about 1/(pi^2 T 1.15 Hz) = 2 %)
+    and the band filter's overshoot on the abrupt onset (shorter bursts show both more)."""
+    fs, f, A, T, tau = 500.0, 10.0, 0.05, 4.0, 0.63
+    t = np.arange(0, T + 8.0, 1 / fs)
+    x = np.where(t < T, A * np.sin(2 * np.pi * f * t), 0.0)
+    centres, meter = pp.band_levels(x, fs, weighting="flat", method="meter", time_constant=tau)
+    k = int(np.argmin(np.abs(centres - f)))
+    expected = 10 * np.log10(A**2 / 2 * (1 - np.exp(-T / tau)) / 1e-5**2)
+    assert meter[k] == pytest.approx(expected, abs=0.1)
+    _, record = pp.band_levels(x, fs, weighting="flat", method="filter")
+    # the whole-record energy level of an event shorter than the record sits below the meter's reading
+    assert record[k] < meter[k] - 3
+
+
+def test_meter_band_level_of_a_decaying_sinusoid_is_its_closed_form_maximum():
+    """x = A (1 - exp(-t/Tr)) exp(-t/Td) sin(2 pi f t): its envelope squared is a sum of
+    exponentials c_i exp(-k_i t), each averaged in closed form to c_i b/(b - k_i)(exp(-k_i t) -
+    exp(-b t)) with b = 1/tau; the meter holds the maximum. The 0.5 s onset keeps the 8th-order
+    band filter's envelope overshoot small (an abrupt start reads up to 0.3 dB high): measured
+    +0.070 dB, of which 0.055 dB is the ripple at 2 f; 0.1 dB allows it."""
+    fs, f, A, Tr, Td, tau = 500.0, 10.0, 0.05, 0.5, 2.0, 0.63
+    t = np.arange(0, 25.0, 1 / fs)
+    x = A * (1 - np.exp(-t / Tr)) * np.exp(-t / Td) * np.sin(2 * np.pi * f * t)
+    centres, meter = pp.band_levels(x, fs, weighting="flat", method="meter", time_constant=tau)
+    a, b = 2 / Td, 1 / tau
+    tt = np.linspace(0, 10, 200_001)
+    terms = ((1.0, a), (-2.0, a + 1 / Tr), (1.0, a + 2 / Tr))
+    ms = A**2 / 2 * sum(c * b / (b - k) * (np.exp(-k * tt) - np.exp(-b * tt)) for c, k in terms)
+    k = int(np.argmin(np.abs(centres - f)))
+    assert meter[k] == pytest.approx(10 * np.log10(ms.max() / 1e-5**2), abs=0.1)
+    with pytest.raises(ValueError, match=r"band_levels\.time_constant"):
+        pp.band_levels(x, fs, method="meter", time_constant=-1.0)

@@ -42,6 +42,12 @@ PAPER_OVL = {
 }
 
 
+BRIDGES = ("nominal", "calibrated")
+LEVELS = ("record", "meter")
+#: The band-level method of each level convention (``postproc.band_levels``).
+LEVEL_METHOD = {"record": "fft", "meter": "meter"}
+
+
 @dataclass(frozen=True)
 class StudySettings:
     """The study's parameters (defaults: the converged values of docs/convergence/).
@@ -68,6 +74,13 @@ class StudySettings:
         [s]; None: until the truck has left, plus the default tail.
     vehicle : optional
         A vehicle from ``vehicles`` instead of the paper's truck (default ``None``: ``paper_truck()``).
+    bridge : "nominal" or "calibrated"
+        The bridge from the stated sections and our nominal assumptions (default), or the one
+        fitted to the paper's 3.37 Hz (``paper_bridge(calibrated=True)``; docs/calibration).
+    levels : "record" or "meter"
+        1/3-octave band levels as the energy over the whole record (default), or as a level
+        meter's maximum hold of each band's 0.63 s time-weighted level (the paper's likely
+        convention; ``postproc.band_levels(method="meter")``); OVL sums the band levels either way.
     """
 
     step_size: float = 1e-3
@@ -80,9 +93,13 @@ class StudySettings:
     workers: int = 2
     duration: float | None = None
     vehicle: Any = None
+    bridge: str = "nominal"
+    levels: str = "record"
 
     def __post_init__(self) -> None:
         owner = "StudySettings"
+        validation.choice(owner, "bridge", self.bridge, BRIDGES)
+        validation.choice(owner, "levels", self.levels, LEVELS)
         validation.positive(owner, "step_size", self.step_size, "s")
         validation.positive(owner, "cutoff_hz", self.cutoff_hz, "Hz")
         validation.seed(owner, "seed", self.seed)
@@ -111,7 +128,8 @@ def modal_bridge(variant: str, settings: StudySettings):
     """The reduced bridge of a variant ("PIN-WO", ...) or case ("PIN-WO-B", ...), with every
     mode up to ``settings.cutoff_hz``."""
     bearing, section = variant.split("-")[:2]
-    full = reduce_bridge(paper_bridge(BEARINGS[bearing], section), n_modes=settings.max_modes)
+    model = paper_bridge(BEARINGS[bearing], section, calibrated=settings.bridge == "calibrated")
+    full = reduce_bridge(model, n_modes=settings.max_modes)
     n = int(np.sum(full.frequencies_hz <= settings.cutoff_hz))
     if n == full.n_modes:
         raise ValueError(f"max_modes={settings.max_modes} does not reach {settings.cutoff_hz} Hz")

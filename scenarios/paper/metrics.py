@@ -49,19 +49,21 @@ def figure_wheel(result) -> str:
     return max(static, key=static.get) + ".load"
 
 
-def case_metrics(result, modal) -> dict:
-    """Everything the summary, the figures and the comparison need from one run on ``modal``."""
+def case_metrics(result, modal, method: str = "fft") -> dict:
+    """Everything the summary, the figures and the comparison need from one run on ``modal``;
+    ``method`` is the band-level method of ``postproc.band_levels`` ("fft": the record's energy,
+    "meter": the maximum hold of each band's 0.63 s level)."""
     fs = result.sampling_rate
     names, x = centreline(modal)
     ovl, bands, centres = [], {}, None
     for node in names:
-        centres, lv = postproc.band_levels(result[f"{node}.acceleration"], fs, weighting="jis-vertical")
+        centres, lv = postproc.band_levels(result[f"{node}.acceleration"], fs, weighting="jis-vertical", method=method)
         ovl.append(postproc.overall_level(lv))
         if node in ("Node11", "Node74"):
             bands[node] = lv.tolist()
     out: dict = {"ovl_along": ovl, "x_along": [float(v) for v in x], "band_centres": centres.tolist()}
     out["band_levels"] = bands
-    out["ovl_deck"] = deck_levels(result, modal).tolist()  # every node, from the modal accelerations
+    out["ovl_deck"] = deck_levels(result, modal, method=method).tolist()  # every node, from the modal accelerations
     values = evaluate(result, SCALAR_METRICS.values())
     out.update({column: values[name] for column, name in SCALAR_METRICS.items()})
     out["ovl_Node11"] = ovl[names.index("Node11")]

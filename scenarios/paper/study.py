@@ -20,7 +20,7 @@ import postproc
 from bridge_ffrf.files import remove_stale_temporaries, write_text_atomic
 
 from ..engines import run
-from .cases import CASES, RUNNING_VL, VARIANTS, StudySettings, modal_bridge, scenario
+from .cases import CASES, LEVEL_METHOD, RUNNING_VL, VARIANTS, StudySettings, modal_bridge, scenario
 from .metrics import case_metrics, figure_wheel
 from .tables import SCALARS, write_comparison, write_summary
 
@@ -47,7 +47,7 @@ def _crossing(case: str, settings: StudySettings, seed: int, results_dir: str | 
     r = run(sc)
     if results_dir:
         r.save(Path(results_dir) / f"{case}_seed{seed}.npz")
-    m = case_metrics(r, sc.bridge)
+    m = case_metrics(r, sc.bridge, LEVEL_METHOD[settings.levels])
     keep = {k: r[k][::2].tolist() for k in SERIES}
     keep["wheel"] = r[figure_wheel(r)][::2].tolist()
     keep["wheel_name"] = figure_wheel(r).removesuffix(".load")

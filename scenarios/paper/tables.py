@@ -77,9 +77,8 @@ def write_summary(out: Path, summary: dict, settings) -> None:
     lines = [
         f"Paper study: {'truck' if settings.vehicle is None else type(settings.vehicle).__name__} at "
         f"{3.6 * settings.speed:.4g} km/h, step {settings.step_size:g} s, modes up to "
-        f"{settings.cutoff_hz} Hz, {n} roughness sample(s) from seed {settings.seed}"
-        + (" (mean, with the standard deviation in brackets)" if n > 1 else "")
-        + ".",
+        f"{settings.cutoff_hz} Hz, {n} roughness sample(s) from seed {settings.seed}, {settings.bridge} bridge, "
+        f"band levels: {settings.levels}" + (" (mean, with the standard deviation in brackets)" if n > 1 else "") + ".",
         "",
         "| case | " + " | ".join(f"{c} [{_unit(c)}]" for c in shown) + " |",
         "|" + "---|" * (len(shown) + 1),
@@ -94,6 +93,12 @@ def write_summary(out: Path, summary: dict, settings) -> None:
 
         lines.append(f"| {case} | " + " | ".join(fmt(c) for c in shown) + " |")
     (out / "summary.md").write_text("\n".join(lines).replace("[N]", "[kN]").replace(" k |", " |") + "\n")
+
+
+LEVEL_WORDS = {
+    "record": "energy of each band over the whole record",
+    "meter": "maximum of each band's 0.63 s time-weighted level, as a level meter holds it",
+}
 
 
 def write_comparison(out: Path, summary: dict, settings) -> list[dict]:
@@ -121,7 +126,8 @@ def write_comparison(out: Path, summary: dict, settings) -> list[dict]:
         f"Settings: step {settings.step_size:g} s, modes up to {settings.cutoff_hz} Hz, "
         f"{settings.samples} roughness sample(s) from seed {settings.seed}, "
         f"{'paper truck' if settings.vehicle is None else type(settings.vehicle).__name__} at "
-        f"{3.6 * settings.speed:.4g} km/h, y = {settings.lateral_position} m.",
+        f"{3.6 * settings.speed:.4g} km/h, y = {settings.lateral_position} m, {settings.bridge} bridge, "
+        f"band levels: {settings.levels} ({LEVEL_WORDS[settings.levels]}).",
     ]
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
     return checks

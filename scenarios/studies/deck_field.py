@@ -56,13 +56,13 @@ def deck_field(result: Result, bridge: ModalBridge, quantity: str = "acceleratio
     return -(q @ bridge.mode_shapes[idx, 2, :].T)
 
 
-def deck_levels(result: Result, bridge: ModalBridge, nodes=None, chunk: int = 32) -> np.ndarray:
+def deck_levels(result: Result, bridge: ModalBridge, nodes=None, chunk: int = 32, method: str = "fft") -> np.ndarray:
     """The JIS overall vibration level [dB re 1e-5 m/s^2] (paper Eq. 13, the ``ovl`` metric) of
     every deck node (or of ``nodes``), from the recorded modal accelerations; ``chunk`` nodes at a
-    time keep the memory small."""
+    time keep the memory small; ``method`` as in ``postproc.band_levels``."""
     idx = np.arange(len(bridge.node_xyz)) if nodes is None else np.asarray(nodes, int)
     out = []
     for start in range(0, len(idx), chunk):
         acc = deck_field(result, bridge, "acceleration", idx[start : start + chunk])
-        out.append(postproc.overall_level_along(acc.T, result.sampling_rate))
+        out.append(postproc.overall_level_along(acc.T, result.sampling_rate, method=method))
     return np.concatenate(out) if out else np.zeros(0)
