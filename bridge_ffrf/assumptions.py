@@ -8,11 +8,10 @@ mesh of 231 nodes and 192 plate elements. Everything else below is ours. Each en
 says where its value comes from. The defaults are ``PAPER_ASSUMPTIONS``; pass a modified
 copy (``dataclasses.replace``) to ``paper_bridge`` to study their influence.
 
-Calibration: none. The two stiffness parameters the paper leaves open that matter most
-for the quoted 3.37 Hz mode (the curb/guard-rail section and a thicker girder zone over
-P1) were scanned over their plausible ranges (``python -m bridge_ffrf.calibration``,
-``docs/calibration.md``); no plausible value reaches 3.37 Hz at the paper's 175 kN/m,
-so both stay at nominal values and the README reports the deviation.
+Calibration: the defaults are nominal. Scanned one at a time, no plausible value of the
+curb/barrier height or of a thicker girder zone over P1 reaches the paper's 3.37 Hz mode.
+Fitted together with a dynamic concrete modulus (``python -m bridge_ffrf.calibration``,
+``docs/calibration/``), they do: ``CALIBRATED_ASSUMPTIONS``, ``paper_bridge(calibrated=True)``.
 """
 
 from __future__ import annotations
@@ -74,7 +73,7 @@ class PaperBridgeAssumptions:
         The paper gives the girder plates at centre span only. Girder elements within
         ``pier_zone_length`` [m] of P1 get flanges ``pier_flange_factor`` times thicker
         (negative-moment zone). Default 1.0: the centre-span section throughout, as
-        given; ``docs/calibration.md`` shows what a thicker zone would change.
+        given; ``docs/calibration/`` fits it with the other open parameters.
     pavement_thickness, pavement_density : float
         Asphalt pavement on the deck: 80 mm at 2300 kg/m^3 (22.5 kN/m^3, JSHB unit
         weight), spread over the deck by tributary area. The rest of the 175 kN/m not
