@@ -28,3 +28,30 @@ def plot_history(result: CalibrationResult, path: Path, measured_hz: float | Non
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def write_report(result: CalibrationResult, folder, title: str = "Calibration") -> list[Path]:
+    """``calibration.md`` (``updating.result_markdown``), ``calibration.json`` (every number and
+    the history) and ``calibration.png`` (``plot_history``) in ``folder``; returns the paths."""
+    import json
+
+    from .files import write_text_atomic
+    from .updating import result_markdown
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    data = {
+        "parameters": result.parameters,
+        "frequencies_hz": result.frequencies_hz,
+        "modes": result.modes,
+        "macs": result.macs,
+        "residuals": [float(r) for r in result.residuals],
+        "sensitivities": result.sensitivities,
+        "history": result.history,
+        "message": result.message,
+    }
+    return [
+        write_text_atomic(out / "calibration.md", result_markdown(result, title)),
+        write_text_atomic(out / "calibration.json", json.dumps(data, indent=1, default=float)),
+        plot_history(result, out / "calibration.png"),
+    ]

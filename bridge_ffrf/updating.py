@@ -249,3 +249,26 @@ def calibrate(
         history=history,
         message=str(sol.message),
     )
+
+
+def result_markdown(result: CalibrationResult, title: str = "Calibration") -> str:
+    """A Markdown report of ``result``: parameters, paired targets with MAC and residuals, and
+    the sensitivities d f / d p."""
+    names = list(result.parameters)
+    lines = [f"# {title}", "", "| parameter | value |", "|---|---|"]
+    lines += [f"| {n} | {result.parameters[n]:.6g} |" for n in names]
+    head = ["target", "measured [Hz]", "model [Hz]", "error", "mode", "MAC"] + [f"df/d {n}" for n in names]
+    lines += ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for i, t in enumerate(result.targets):
+        cells = [
+            t.name or str(i + 1),
+            f"{t.frequency_hz:.4f}",
+            f"{result.frequencies_hz[i]:.4f}",
+            f"{100 * result.residuals[i]:+.3f} %",
+            str(result.modes[i]),
+            "-" if math.isnan(result.macs[i]) else f"{result.macs[i]:.4f}",
+        ]
+        cells += [f"{result.sensitivities[n][i]:.4g}" for n in names]
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", f"{len(result.history)} evaluations; optimiser: {result.message}"]
+    return "\n".join(lines) + "\n"

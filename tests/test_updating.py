@@ -43,9 +43,13 @@ def test_known_parameters_are_recovered_through_a_mode_swap(measured, tmp_path):
     # sensitivities: f_bending ~ sqrt(EI), so d f / d EI = f / (2 EI); the torsion mode ignores EI
     assert result.sensitivities["EI"][0] == pytest.approx(measured.frequencies_hz[0] / (2 * TRUE["EI"]), rel=1e-3)
     assert abs(result.sensitivities["EI"][1]) < 1e-6 * abs(result.sensitivities["GJ"][1]) * TRUE["GJ"] / TRUE["EI"]
-    from bridge_ffrf.calibration_plots import plot_history
+    from bridge_ffrf.calibration_plots import write_report
 
-    assert plot_history(result, tmp_path / "history.png", 1.745).stat().st_size > 10_000
+    md, js, png = write_report(result, tmp_path, "synthetic beam")
+    assert "| EI | 1e+10 |" in md.read_text() and "| mode 1 | 1.7449 | 1.7449 |" in md.read_text()
+    assert png.stat().st_size > 10_000 and len(__import__("json").loads(js.read_text())["history"]) == len(
+        result.history
+    )
 
 
 def test_the_calibrated_paper_bridge_meets_3_37_hz_on_every_variant():
