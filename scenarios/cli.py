@@ -89,12 +89,47 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _orders(args: argparse.Namespace) -> int:
+    """``vbi integrators --orders``: measured orders, stability limits and work-precision on the
+    smooth problem (``scenarios.studies.orders``)."""
+    import warnings
+
+    from bridge_ffrf.files import write_text_atomic
+
+    from .studies.orders import order_study, orders_markdown, smooth_problem, stability_study
+    from .studies.plots import write_order_figure
+
+    H = 4e-3
+    ladders = {
+        name: [H, H / 2, H / 4, H / 8]
+        for name in ("newmark", "generalized-alpha", "trapezoidal-index2", "rk33", "rk44", "rk67")
+    }
+    ladders["explicit-midpoint"] = [H / 8, H / 16, H / 32]
+    ladders["explicit-euler"] = [H / 32, H / 64, H / 128]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        study = order_study(smooth_problem(), ladders, reference=("rk67", H / 64))
+        stability = [stability_study(smooth_problem().with_(duration=1.0), name) for name in ("rk33", "rk44")]
+    args.out.mkdir(parents=True, exist_ok=True)
+    text = (
+        "# Orders of convergence and stability limits\n\nCommand: `vbi integrators --orders`. The smooth problem: "
+        "a sprung mass released on a 3-mode beam (`scenarios.studies.orders.smooth_problem`).\n\n"
+        + orders_markdown(study, stability)
+    )
+    print(text)
+    print(f"wrote {write_text_atomic(args.out / 'orders.md', text)}")
+    print(f"wrote {write_order_figure(study, args.out / 'orders.png')}")
+    return 0
+
+
 def _cmd_integrators(args: argparse.Namespace) -> int:
     from .engines import INTEGRATORS
     from .paper import CONVERGING_METRICS, PAPER_METRICS, paper_crossing
     from .studies import integrator_report, report_csv, report_markdown
     from .studies.plots import write_work_precision
 
+    if args.orders:
+        return _orders(args)
     if args.scenario:
         if not args.metrics:
             raise ValueError("a scenario file needs --metrics (e.g. --metrics peak:span1_mid.acceleration)")
@@ -263,6 +298,11 @@ def build_parser() -> argparse.ArgumentParser:
         "its five metrics)",
     )
     p.add_argument("--out", type=Path, default=Path("vbi-output") / "integrators")
+    p.add_argument(
+        "--orders",
+        action="store_true",
+        help="instead: measured orders, stability limits and work-precision of every scheme on a smooth problem",
+    )
     p.set_defaults(func=_cmd_integrators)
     p = sub.add_parser(
         "convergence", allow_abbrev=False, help="the paper crossing's metrics over step sizes and mode counts"

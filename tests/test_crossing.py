@@ -230,14 +230,14 @@ def test_bad_input_is_named(paper_modal, make, match):
 @pytest.mark.parametrize("integrator, tolerance", [("newmark", 1e-300), ("rk44", 1e-6)])
 def test_solver_failure_states_time_and_step(paper_modal, integrator, tolerance):
     # a tolerance below round-off cannot be met: Newton fails in the first step; rk44 refuses
-    # the ffrf-modal form's massless FFRF coordinates
+    # the ffrf-modal form's massless FFRF coordinates (asked for here; "auto" would pick "modal")
     sc = Scenario(
         bridge=paper_modal,
         road=Road.paper(seed=0),
         duration=0.5,
         passes=[VehiclePass(paper_truck(), speed=100 / 3.6, name="truck")],
     )
-    options = ExudynOptions(integrator=integrator, newton_tolerance=tolerance)
+    options = ExudynOptions(integrator=integrator, newton_tolerance=tolerance, bridge_form="ffrf-modal")
     with pytest.raises(SolverError, match=integrator + r".*t = .* s \(step \d+ of 500, step size 0.001 s\)"):
         run(sc, options=options)
 
@@ -403,7 +403,7 @@ def test_exudyn_console_output_is_captured_into_the_error(beam_modal, capsys):
         passes=[VehiclePass(SprungMass(2e3, 2e6, 1e4), speed=20.0, name="m")],
     )
     with pytest.raises(SolverError, match=r"Exudyn said: DYNAMIC SOLVER FAILED: / The causing system equation"):
-        run(sc, options=ExudynOptions(integrator="rk44"))  # the ffrf-modal form has massless coordinates
+        run(sc, options=ExudynOptions(integrator="rk44", bridge_form="ffrf-modal"))  # massless coordinates
     assert "DYNAMIC SOLVER FAILED" not in capsys.readouterr().out  # nothing printed behind the user's back
     r = run(sc)
     assert r.metadata["engine_console"] == []  # a clean run: Exudyn said nothing

@@ -23,18 +23,26 @@ def scenario(pin_modal):
 
 def test_integrator_report_rows_and_failures(scenario):
     rows = integrator_report(
-        scenario, ["newmark", "rk44", "reference"], [2e-3], 1e-3, PAPER_METRICS, progress=lambda *_: None
+        scenario,
+        ["newmark", "rk44", "explicit-euler", "reference"],
+        [2e-3],
+        1e-3,
+        PAPER_METRICS,
+        progress=lambda *_: None,
     )
     status = {r.label: r.status for r in rows}
     assert status["newmark"] == "ok" and status["reference"] == "ok"
-    assert status["rk44"].startswith("failed")  # reported, not raised
+    assert status["rk44"] == "ok"  # explicit, on the modal form chosen for it, below its limit
+    rk44 = next(r for r in rows if r.label == "rk44")
+    assert abs(rk44.errors["ovl:Node11.acceleration"]) < 0.05  # dB; measured -0.011
+    assert status["explicit-euler"].startswith("above the stability limit")  # reported, not raised
     newmark = next(r for r in rows if r.label == "newmark")
     reference = next(r for r in rows if r.label == "reference")
     # the same scheme at the same step: Exudyn's Newmark and the reference agree (1e-4 bound)
     for m in PAPER_METRICS:
         assert newmark.errors[m] == pytest.approx(reference.errors[m], abs=1e-4)
     md, csv = report_markdown(rows, "vbi integrators"), report_csv(rows)
-    assert "| rk44 | 0.002 | failed" in md and csv.count("\n") == 4
+    assert "| explicit-euler | 0.002 | above the stability limit" in md and csv.count("\n") == 5
 
 
 def test_metric_errors_and_converged_choice():

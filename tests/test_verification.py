@@ -137,12 +137,12 @@ def test_two_span_amplification_converges_with_modes():
 
 
 @pytest.mark.parametrize("name", ["rk44", "rk67", "explicit-euler"])
-def test_explicit_methods_are_reported_not_crashing(name):
+def test_explicit_methods_on_the_ffrf_body_are_reported_not_crashing(name):
     from scenarios import SolverError
 
     sc = sprung_mass_scenario(1e-3, duration=0.05)
-    with pytest.raises(SolverError, match=name):
-        run(sc, options=ExudynOptions(integrator=name))
+    with pytest.raises(SolverError, match=name):  # its FFRF coordinates carry no mass: explicit schemes refuse
+        run(sc, options=ExudynOptions(integrator=name, bridge_form="ffrf-modal"))
 
 
 def test_damped_newmark_is_first_order():

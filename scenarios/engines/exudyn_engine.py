@@ -10,6 +10,7 @@ import contextlib
 import dataclasses
 import io
 import time as _time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,7 +21,7 @@ from vehicles.model import NODE_COORDINATE
 
 from ..crossing import Result, RunRecord, Scenario, SolverError, States, make_result, prepare
 from .contract import Engine
-from .integrators import Integrator, get_integrator
+from .integrators import Integrator, get_integrator, stability_limit
 
 _EXUDYN_WORLD_SPACING = 50.0  # [m] between vehicles' frames in Exudyn's world (cosmetic)
 
@@ -35,16 +36,18 @@ class ExudynOptions:
         Registry name (``scenarios.engines.INTEGRATORS``), default ``"newmark"``.
     bridge_form : str
         How the modal bridge enters Exudyn (``bridge_ffrf.exudyn_body``): ``"ffrf-modal"``
-        (default: the FFRF body carries the mode basis, the modal equations sit in a generic
-        ODE2 object), ``"ffrf-full"`` (the full floating-frame formulation) or ``"modal"``
-        (the modal equations alone).
+        (the FFRF body carries the mode basis, the modal equations sit in a generic ODE2
+        object), ``"ffrf-full"`` (the full floating-frame formulation), ``"modal"`` (the modal
+        equations alone) or ``"auto"`` (default): ``"ffrf-modal"`` for implicit integrators,
+        ``"modal"`` for explicit ones, whose mass matrix must be invertible (the FFRF frame's
+        coordinates carry no mass). The form used is in the result's ``engine_options``.
     newton_tolerance : float
         Relative tolerance of the Newton iteration, in (0, 1). 1e-6 (default) changed Node11's
         acceleration of the paper crossing by 1.3e-6 of its peak against 1e-10.
     """
 
     integrator: str | Integrator = "newmark"
-    bridge_form: str = "ffrf-modal"
+    bridge_form: str = "auto"
     newton_tolerance: float = 1e-6
 
     def __post_init__(self) -> None:
@@ -52,8 +55,14 @@ class ExudynOptions:
         validation.number(
             "ExudynOptions", "newton_tolerance", self.newton_tolerance, low=0.0, high=1.0, low_open=True, high_open=True
         )
-        if self.bridge_form not in FORMS:
-            raise ValueError(f"ExudynOptions.bridge_form must be one of {FORMS}, got {self.bridge_form!r}")
+        if self.bridge_form not in FORMS + ("auto",):
+            raise ValueError(f"ExudynOptions.bridge_form must be one of {FORMS + ('auto',)}, got {self.bridge_form!r}")
+
+    def resolved_form(self) -> str:
+        """The bridge form a run uses (``"auto"`` resolved by the integrator)."""
+        if self.bridge_form != "auto":
+            return self.bridge_form
+        return "ffrf-modal" if get_integrator(self.integrator).implicit else "modal"
 
 
 class ExudynEngine(Engine):
@@ -74,7 +83,9 @@ class ExudynEngine(Engine):
 
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
-        bridge = add_modal_bridge(mbs, modal, options.bridge_form)
+        form = options.resolved_form()
+        _warn_unstable(scenario, integ, h)
+        bridge = add_modal_bridge(mbs, modal, form)
         coupling_nodes = [bridge.modal_node]
         body_nodes: list[tuple[str, str, int, bool]] = []  # (pass, body, node, carries tyres)
         for p_index, (p, (_, tyre_bodies)) in enumerate(zip(scenario.passes, prepared.wheels.coupling, strict=True)):
@@ -157,12 +168,46 @@ class ExudynEngine(Engine):
         record = RunRecord(
             engine=self.name,
             integrator=integ.name,
-            options={**dataclasses.asdict(options), "integrator": integ.name},
+            options={**dataclasses.asdict(options), "integrator": integ.name, "bridge_form": form},
             versions={"exudyn": exu.__version__},
             wall_time_s=wall,
             extra={"engine_console": said},
         )
         return make_result(prepared, states, record)
+
+
+def vehicle_eigenvalues(scenario: Scenario) -> np.ndarray:
+    """Eigenvalues [1/s] of every vehicle on rigid ground (its M, C, K with the tyres), complex."""
+    out = []
+    for p in scenario.passes:
+        model = p.vehicle.model()
+        if not model.bodies:
+            continue
+        M, C, K = model.matrices()
+        n = len(M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+        out.append(np.linalg.eigvals(A))
+    return np.concatenate(out) if out else np.zeros(0, complex)
+
+
+def predicted_limit(scenario: Scenario, integ: Integrator) -> float:
+    """The explicit scheme's stability limit [s] for the bridge's damped modes and the vehicles'
+    eigenvalues on rigid ground (``integrators.stability_limit``); ``inf`` for implicit ones."""
+    modal = scenario.bridge
+    return stability_limit(integ, modal.omega, modal.damping_ratios, vehicle_eigenvalues(scenario))
+
+
+def _warn_unstable(scenario: Scenario, integ: Integrator, h: float) -> None:
+    """Warn when an explicit scheme's step exceeds its predicted stability limit."""
+    if integ.implicit or integ.stability is None:
+        return
+    h_max = predicted_limit(scenario, integ)
+    if h > h_max:
+        warnings.warn(
+            f"{integ.name}: step_size {h:g} s exceeds its predicted stability limit {h_max:.3g} s (the bridge's "
+            f"highest mode kept is {scenario.bridge.frequencies_hz.max():.4g} Hz); expect the run to diverge",
+            stacklevel=3,
+        )
 
 
 def console_summary(text: str) -> list[str]:

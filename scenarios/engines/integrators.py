@@ -3,12 +3,24 @@
 Contract of an entry: ``solver`` names the Exudyn ``DynamicSolverType``; ``configure``
 sets its options on a ``SimulationSettings``; ``implicit`` says whether Newton
 iterations (and hence the contact Jacobian) are used; ``order`` is the nominal order of
-accuracy in the step size.
+accuracy in the step size; an explicit entry may give ``stability``, the coefficients
+c_0, c_1, ... of its stability polynomial R(z) = sum c_k z^k (for the linear test equation
+y' = lambda y, one step multiplies y by R(h lambda)), from which ``stability_limit`` predicts
+the largest stable step for a set of damped modes.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+import numpy as np
+
+
+def _taylor(p: int) -> tuple[float, ...]:
+    """R(z) = 1 + z + ... + z^p / p!: every explicit Runge-Kutta scheme of p stages and order p
+    (Hairer, Norsett & Wanner, Solving ODEs I, Sec. IV.2)."""
+    return tuple(1.0 / math.factorial(k) for k in range(p + 1))
 
 
 @dataclass(frozen=True)
@@ -20,6 +32,7 @@ class Integrator:
     spectral_radius: float | None = None
     description: str = ""
     newmark: tuple[float, float] | None = None  # (beta, gamma): Exudyn's own Newmark scheme
+    stability: tuple[float, ...] | None = None  # explicit schemes: coefficients of R(z)
 
     def configure(self, settings) -> None:
         ga = settings.timeIntegration.generalizedAlpha
@@ -74,9 +87,15 @@ INTEGRATORS: dict[str, Integrator] = {
         "Newmark beta = 0.3025, gamma = 0.6: numerically damped, first order (gamma > 1/2)",
         (0.3025, 0.6),
     ),
-    "rk44": Integrator("rk44", "RK44", False, 4, None, "classical explicit Runge-Kutta 4"),
+    "rk44": Integrator("rk44", "RK44", False, 4, None, "classical explicit Runge-Kutta 4", stability=_taylor(4)),
+    "rk33": Integrator("rk33", "RK33", False, 3, None, "explicit Runge-Kutta 3", stability=_taylor(3)),
     "rk67": Integrator("rk67", "RK67", False, 6, None, "explicit Runge-Kutta 6(7)"),
-    "explicit-euler": Integrator("explicit-euler", "ExplicitEuler", False, 1, None, "explicit Euler"),
+    "explicit-midpoint": Integrator(
+        "explicit-midpoint", "ExplicitMidpoint", False, 2, None, "explicit midpoint (RK2)", stability=_taylor(2)
+    ),
+    "explicit-euler": Integrator(
+        "explicit-euler", "ExplicitEuler", False, 1, None, "explicit Euler", stability=_taylor(1)
+    ),
 }
 
 
@@ -93,3 +112,30 @@ def generalized_alpha(spectral_radius: float) -> Integrator:
     if not 0.0 <= spectral_radius <= 1.0:
         raise ValueError(f"spectral_radius must lie in [0, 1], got {spectral_radius!r}")
     return Integrator(f"generalized-alpha-{spectral_radius:g}", "GeneralizedAlpha", True, 2, float(spectral_radius))
+
+
+def stability_limit(integrator: str | Integrator, omega=(), zeta=0.0, eigenvalues=()) -> float:
+    """The largest step [s] for which an explicit scheme keeps every mode stable: |R(h lambda)|
+    <= 1 for each eigenvalue lambda [1/s], given directly (``eigenvalues``, complex) or as
+    damped modes lambda = omega (-zeta + i sqrt(1 - zeta^2)) (``omega`` [rad/s], ``zeta`` [-]);
+    found by bisection along each ray h lambda (the region of an explicit Runge-Kutta scheme
+    is star-shaped about 0 along these rays). ``inf`` for implicit schemes."""
+    integ = get_integrator(integrator)
+    if integ.implicit:
+        return math.inf
+    if integ.stability is None:
+        raise ValueError(f"integrator {integ.name!r} has no stability polynomial in the registry")
+    coeffs = np.asarray(integ.stability)[::-1]
+    omega = np.atleast_1d(np.asarray(omega, float))
+    z = np.broadcast_to(np.asarray(zeta, float), omega.shape)
+    lams = list(omega * (-z + 1j * np.sqrt(np.clip(1 - z * z, 0.0, None)))) + list(np.atleast_1d(eigenvalues))
+    limit = math.inf
+    for lam in lams:
+        if abs(lam) == 0:
+            continue
+        lo, hi = 0.0, 10.0 / abs(lam)  # |h lambda| = 10 lies outside the region of every scheme of order <= 4
+        for _ in range(200):  # bisection to round-off
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if abs(np.polyval(coeffs, mid * lam)) <= 1.0 else (lo, mid)
+        limit = min(limit, lo)
+    return limit

@@ -4,6 +4,7 @@ of the reference engine, with errors of named metrics and wall times."""
 from __future__ import annotations
 
 import time as _time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -11,12 +12,14 @@ import numpy as np
 
 from ..crossing import Scenario, SolverError
 from ..engines import ExudynOptions, get_integrator, run
+from ..engines.exudyn_engine import predicted_limit
 from .metrics import check_metric, evaluate, is_level, metric_errors
 
 
 @dataclass(frozen=True)
 class Row:
-    """One integrator at one step: status ("ok", "failed: ...", "unstable ..."), wall time [s],
+    """One integrator at one step: status ("ok", "failed: ...", "unstable ...", or "above the
+    stability limit ..." for an explicit scheme run beyond its predicted limit), wall time [s],
     metric values and their errors against the reference."""
 
     label: str
@@ -66,7 +69,12 @@ def integrator_report(
             engine, options = (
                 ("reference", None) if label == "reference" else ("exudyn", ExudynOptions(integrator=label))
             )
-            status, wall, values = _run_case(scenario.with_(step_size=h), engine, options, metric_names)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)  # the limit is reported in the status instead
+                status, wall, values = _run_case(scenario.with_(step_size=h), engine, options, metric_names)
+            limit = predicted_limit(scenario, get_integrator(label)) if label != "reference" else float("inf")
+            if status == "ok" and h > limit:
+                status = f"above the stability limit {limit:.3g} s"
             errors = metric_errors(values, ref) if values else {}
             rows.append(Row(label, h, status, wall, errors, values))
             progress(f"  {label:<24} h = {h:<8g} {status:<10} {wall:6.2f} s")

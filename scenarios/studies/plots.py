@@ -49,3 +49,34 @@ def write_work_precision(rows: list[Row], path, metrics: Sequence[str] | None = 
     axes[0].figure.savefig(path, dpi=110)
     plt.close(axes[0].figure)
     return path
+
+
+def write_order_figure(study: dict, path, title: str = "integrators on the smooth problem"):
+    """Two panels from ``orders.order_study``: trajectory error against step size (log-log, with
+    the nominal slope of each scheme dashed through its finest point) and against wall time
+    (work-precision). Saved to ``path``; returns it."""
+    import matplotlib.pyplot as plt
+
+    from postproc.plots import check_labelled
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    for row in study["rows"]:
+        h, e = np.asarray(row["steps"]), np.asarray(row["errors"])
+        (line,) = a.loglog(h, e, "o-", label=f"{row['integrator']} (measured {row['orders'][-1]:.2f})")
+        a.loglog(h, e[-1] * (h / h[-1]) ** row["nominal"], "--", color=line.get_color(), lw=0.7)
+        b.loglog(row["wall_s"], e, "o-", color=line.get_color(), label=row["integrator"])
+    a.set_xlabel("step size [s]")
+    a.set_ylabel("RMS trajectory error [-]")
+    a.set_title("error against step (dashed: nominal order)", fontsize=9)
+    b.set_xlabel("wall time per run [s]")
+    b.set_ylabel("RMS trajectory error [-]")
+    b.set_title("work-precision", fontsize=9)
+    for ax in (a, b):
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
+    check_labelled(fig)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
