@@ -85,12 +85,11 @@ def closed_form_beam(n_nodes: int = 41, n_modes: int = 12) -> ModalBridge:
     )
 
 
-def test_closed_form_modes_imported_and_crossed_match_fryba():
+def fryba_deviation(modal: ModalBridge, v: float) -> float:
+    """Max |w - Fryba| at midspan over the crossing of a 100 kN force at ``v`` [m/s], relative to
+    the peak of Fryba's series (2000 steps per crossing)."""
     from test_crossing import fryba_midspan
 
-    modal = closed_form_beam()
-    f1 = modal.frequencies_hz[0]
-    v = 0.5 * 2 * f1 * L  # alpha = 0.5
     sc = Scenario(
         bridge=modal,
         road=Road.smooth(start=-10, length=L + 400),
@@ -101,9 +100,14 @@ def test_closed_form_modes_imported_and_crossed_match_fryba():
     )
     r = run(sc)
     exact = fryba_midspan(r.time, v)
+    return float(np.abs(r["span1_mid.displacement"] - exact).max() / np.abs(exact).max())
+
+
+def test_closed_form_modes_imported_and_crossed_match_fryba():
+    modal = closed_form_beam()
     # the same 0.5 % of the peak as the project's own beam (test_crossing): 12 exact modes leave
     # the static truncation (~1e-4) and Newmark's period error at 2000 steps per crossing
-    assert np.abs(r["span1_mid.displacement"] - exact).max() < 5e-3 * np.abs(exact).max()
+    assert fryba_deviation(modal, 0.5 * 2 * modal.frequencies_hz[0] * L) < 5e-3
 
 
 def _opensees_env() -> dict:
@@ -125,8 +129,6 @@ def test_modes_computed_by_opensees_imported_and_crossed(tmp_path):
     pytest.importorskip("openseespy", reason="OpenSees is an optional test dependency: .[opensees]")
     import json
 
-    from test_crossing import fryba_midspan
-
     script = os.path.join(os.path.dirname(__file__), "opensees_beam.py")
     done = subprocess.run([sys.executable, script], capture_output=True, text=True, env=_opensees_env(), timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
@@ -146,18 +148,7 @@ def test_modes_computed_by_opensees_imported_and_crossed(tmp_path):
     n = np.arange(1, 13)
     closed = (n * np.pi / L) ** 2 * np.sqrt(EI / MASS) / (2 * np.pi)
     np.testing.assert_allclose(modal.frequencies_hz, closed, rtol=2e-3)  # OpenSees' 40 cubic elements
-    v = 0.5 * 2 * closed[0] * L
-    sc = Scenario(
-        bridge=modal,
-        road=Road.smooth(start=-10, length=L + 400),
-        step_size=L / v / 2000,
-        duration=L / v,
-        passes=[VehiclePass(MovingForce(1e5), speed=v, start_position=0.0, name="F")],
-        observe=["span1_mid"],
-    )
-    r = run(sc)
-    exact = fryba_midspan(r.time, v)
-    assert np.abs(r["span1_mid.displacement"] - exact).max() < 5e-3 * np.abs(exact).max()
+    assert fryba_deviation(modal, 0.5 * 2 * closed[0] * L) < 5e-3
 
 
 @pytest.mark.parametrize(

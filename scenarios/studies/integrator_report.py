@@ -72,7 +72,9 @@ def integrator_report(
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)  # the limit is reported in the status instead
                 status, wall, values = _run_case(scenario.with_(step_size=h), engine, options, metric_names)
-            limit = predicted_limit(scenario, get_integrator(label)) if label != "reference" else float("inf")
+            integ = None if label == "reference" else get_integrator(label)
+            known = integ is not None and (integ.implicit or integ.stability is not None)
+            limit = predicted_limit(scenario, integ) if known else float("inf")  # rk67: no polynomial here
             if status == "ok" and h > limit:
                 status = f"above the stability limit {limit:.3g} s"
             errors = metric_errors(values, ref) if values else {}
