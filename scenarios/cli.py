@@ -9,6 +9,7 @@ from pathlib import Path
 
 from .cli_bridge import add_bridge_commands
 from .cli_files import run_file
+from .cli_integrators import adaptive_report, order_report
 
 
 def _cmd_road(args: argparse.Namespace) -> int:
@@ -89,39 +90,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _orders(args: argparse.Namespace) -> int:
-    """``vbi integrators --orders``: measured orders, stability limits and work-precision on the
-    smooth problem (``scenarios.studies.orders``)."""
-    import warnings
-
-    from bridge_ffrf.files import write_text_atomic
-
-    from .studies.orders import order_study, orders_markdown, smooth_problem, stability_study
-    from .studies.plots import write_order_figure
-
-    H = 4e-3
-    ladders = {
-        name: [H, H / 2, H / 4, H / 8]
-        for name in ("newmark", "generalized-alpha", "trapezoidal-index2", "rk33", "rk44", "rk67")
-    }
-    ladders["explicit-midpoint"] = [H / 8, H / 16, H / 32]
-    ladders["explicit-euler"] = [H / 32, H / 64, H / 128]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        study = order_study(smooth_problem(), ladders, reference=("rk67", H / 64))
-        stability = [stability_study(smooth_problem().with_(duration=1.0), name) for name in ("rk33", "rk44")]
-    args.out.mkdir(parents=True, exist_ok=True)
-    text = (
-        "# Orders of convergence and stability limits\n\nCommand: `vbi integrators --orders`. The smooth problem: "
-        "a sprung mass released on a 3-mode beam (`scenarios.studies.orders.smooth_problem`).\n\n"
-        + orders_markdown(study, stability)
-    )
-    print(text)
-    print(f"wrote {write_text_atomic(args.out / 'orders.md', text)}")
-    print(f"wrote {write_order_figure(study, args.out / 'orders.png')}")
-    return 0
-
-
 def _cmd_integrators(args: argparse.Namespace) -> int:
     from .engines import INTEGRATORS
     from .paper import CONVERGING_METRICS, PAPER_METRICS, paper_crossing
@@ -129,7 +97,9 @@ def _cmd_integrators(args: argparse.Namespace) -> int:
     from .studies.plots import write_work_precision
 
     if args.orders:
-        return _orders(args)
+        return order_report(args)
+    if args.adaptive:
+        return adaptive_report(args)
     if args.scenario:
         if not args.metrics:
             raise ValueError("a scenario file needs --metrics (e.g. --metrics peak:span1_mid.acceleration)")
@@ -303,6 +273,8 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="instead: measured orders, stability limits and work-precision of every scheme on a smooth problem",
     )
+    p.add_argument("--adaptive", action="store_true", help="instead: DOPRI5 at --tolerances on the paper crossing")
+    p.add_argument("--tolerances", type=float, nargs="+", default=[1e-4, 1e-6], help="relative tolerances (adaptive)")
     p.set_defaults(func=_cmd_integrators)
     p = sub.add_parser(
         "convergence", allow_abbrev=False, help="the paper crossing's metrics over step sizes and mode counts"

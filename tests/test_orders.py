@@ -65,3 +65,24 @@ def test_the_predicted_rk44_limit_is_what_the_runs_show():
             smooth_problem().with_(step_size=1.2 * s["predicted"], duration=0.2),
             options=ExudynOptions(integrator="rk44"),
         )
+
+
+def test_adaptive_schemes_meet_their_tolerance_on_the_grid():
+    """DOPRI5 and ODE23 choose their own steps and are resampled onto the scenario's grid (cubic
+    Hermite); their trajectory error falls with the tolerance (measured DOPRI5 1.2e-8 at 1e-4,
+    1.4e-9 at 1e-8; ODE23 2.3e-5 at 1e-4, 4.5e-7 at 1e-6)."""
+    from scenarios.studies.orders import state_history
+
+    sc = smooth_problem().with_(step_size=1e-3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = state_history(run(sc.with_(step_size=6.25e-5), options=ExudynOptions(integrator="rk67")))[::16]
+    errors = {}
+    for name, tols in (("dopri5", (1e-4, 1e-8)), ("ode23", (1e-4, 1e-6))):
+        for tol in tols:
+            r = run(sc, options=ExudynOptions(integrator=name, relative_tolerance=tol, absolute_tolerance=tol * 1e-3))
+            assert r.metadata["engine_options"]["bridge_form"] == "modal" and r.metadata["accepted_steps"] >= 400
+            np.testing.assert_allclose(r.time, sc.step_size * np.arange(len(r.time)))  # on the grid
+            errors[name, tol] = np.sqrt(np.mean((state_history(r) - ref) ** 2) / np.mean(ref**2))
+        assert errors[name, tols[1]] < 0.2 * errors[name, tols[0]]
+        assert errors[name, tols[1]] < 1e-6

@@ -44,14 +44,23 @@ class ExudynOptions:
     newton_tolerance : float
         Relative tolerance of the Newton iteration, in (0, 1). 1e-6 (default) changed Node11's
         acceleration of the paper crossing by 1.3e-6 of its peak against 1e-10.
+    relative_tolerance, absolute_tolerance : float
+        Error tolerances of the adaptive integrators (``dopri5``, ``ode23``), which choose their
+        own steps; their states are then resampled onto the scenario's grid by cubic Hermite
+        interpolation (positions from positions and velocities, velocities from velocities and
+        accelerations). ``step_size`` sets the output grid and the first step.
     """
 
     integrator: str | Integrator = "newmark"
     bridge_form: str = "auto"
     newton_tolerance: float = 1e-6
+    relative_tolerance: float = 1e-6
+    absolute_tolerance: float = 1e-9
 
     def __post_init__(self) -> None:
         get_integrator(self.integrator)
+        for name in ("relative_tolerance", "absolute_tolerance"):
+            validation.positive("ExudynOptions", name, getattr(self, name))
         validation.number(
             "ExudynOptions", "newton_tolerance", self.newton_tolerance, low=0.0, high=1.0, low_open=True, high_open=True
         )
@@ -144,6 +153,10 @@ class ExudynEngine(Engine):
         wall = _time.perf_counter() - wall
         said = console_summary(console.getvalue())
         data = {k: mbs.GetSensorStoredData(v) for k, v in sensors.items()}
+        accepted = None
+        if integ.adaptive and ok and len(data["q"]) > 1:
+            accepted = len(data["q"]) - 1
+            data = _resample(data, h, n_steps)
         t = data["q"][:, 0]
         finite = np.all(np.isfinite(data["q"]), axis=1)
         if not ok or len(t) < n_steps + 1 or not finite.all():
@@ -156,7 +169,13 @@ class ExudynEngine(Engine):
                 + "; try a smaller step_size or another integrator"
             )
         q, dq, ddq = (data[k][: n_steps + 1, 1:] for k in ("q", "dq", "ddq"))
-        series = [[mbs.GetSensorStoredData(k)[: n_steps + 1, 1:] for k in triple] for triple in vsensors]
+        stored = [[mbs.GetSensorStoredData(k) for k in triple] for triple in vsensors]
+        if accepted is not None:
+            stored = [
+                list(_resample(dict(zip(("q", "dq", "ddq"), triple, strict=True)), h, n_steps).values())
+                for triple in stored
+            ]
+        series = [[d[: n_steps + 1, 1:] for d in triple] for triple in stored]
         coupled = [s for s, (_, _, _, tyres) in zip(series, body_nodes, strict=True) if tyres]
         y, dy = (np.hstack([s[i] for s in coupled]) if coupled else np.zeros((n_steps + 1, 0)) for i in range(2))
         bodies = {}
@@ -171,9 +190,31 @@ class ExudynEngine(Engine):
             options={**dataclasses.asdict(options), "integrator": integ.name, "bridge_form": form},
             versions={"exudyn": exu.__version__},
             wall_time_s=wall,
-            extra={"engine_console": said},
+            extra={"engine_console": said, **({"accepted_steps": accepted} if accepted is not None else {})},
         )
         return make_result(prepared, states, record)
+
+
+def _resample(data: dict, h: float, n_steps: int) -> dict:
+    """Sensor data (q, dq, ddq: rows of t and values) at an adaptive scheme's own instants ->
+    the same on the grid 0, h, ..., n_steps h by cubic Hermite interpolation."""
+    from scipy.interpolate import CubicHermiteSpline
+
+    t = data["q"][:, 0]
+    keep = np.concatenate([[True], np.diff(t) > 0])  # Exudyn may store an instant twice
+    t = t[keep]
+    grid = h * np.arange(n_steps + 1)
+    if t[-1] < grid[-1] - 1e-9 * max(1.0, grid[-1]):
+        return {k: v[keep][:0] for k, v in data.items()}  # did not reach the end: reported as a failure
+    q, dq, ddq = (data[k][keep, 1:] for k in ("q", "dq", "ddq"))
+    pos = CubicHermiteSpline(t, q, dq, axis=0)
+    vel = CubicHermiteSpline(t, dq, ddq, axis=0)
+    column = grid[:, None]
+    return {
+        "q": np.hstack([column, pos(grid)]),
+        "dq": np.hstack([column, vel(grid)]),
+        "ddq": np.hstack([column, vel.derivative()(grid)]),
+    }
 
 
 def vehicle_eigenvalues(scenario: Scenario) -> np.ndarray:
@@ -230,6 +271,10 @@ def _settings(exu, integ: Integrator, options: ExudynOptions, n_steps: int, h: f
     s.show.computationTime = False
     s.show.statistics = False
     s.timeIntegration.adaptiveStep = False  # fixed steps: the contact tables live on this grid
+    if integ.adaptive:  # the scheme's own steps from its error estimate; resampled onto the grid after
+        s.timeIntegration.automaticStepSize = True
+        s.timeIntegration.relativeTolerance = options.relative_tolerance
+        s.timeIntegration.absoluteTolerance = options.absolute_tolerance
     s.timeIntegration.newton.useModifiedNewton = True
     s.timeIntegration.newton.relativeTolerance = options.newton_tolerance
     s.timeIntegration.newton.absoluteTolerance = 1e-10

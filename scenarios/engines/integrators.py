@@ -1,6 +1,7 @@
 """The Exudyn engine's time integrators by name (a registry; the engine's ``integrator`` option).
 
-Contract of an entry: ``solver`` names the Exudyn ``DynamicSolverType``; ``configure``
+Contract of an entry (adaptive ones choose their steps from ``ExudynOptions``' tolerances and
+are resampled onto the scenario's grid): ``solver`` names the Exudyn ``DynamicSolverType``; ``configure``
 sets its options on a ``SimulationSettings``; ``implicit`` says whether Newton
 iterations (and hence the contact Jacobian) are used; ``order`` is the nominal order of
 accuracy in the step size; an explicit entry may give ``stability``, the coefficients
@@ -33,6 +34,7 @@ class Integrator:
     description: str = ""
     newmark: tuple[float, float] | None = None  # (beta, gamma): Exudyn's own Newmark scheme
     stability: tuple[float, ...] | None = None  # explicit schemes: coefficients of R(z)
+    adaptive: bool = False  # step size chosen by the scheme's error estimate (ExudynOptions tolerances)
 
     def configure(self, settings) -> None:
         ga = settings.timeIntegration.generalizedAlpha
@@ -92,6 +94,12 @@ INTEGRATORS: dict[str, Integrator] = {
     "rk67": Integrator("rk67", "RK67", False, 6, None, "explicit Runge-Kutta 6(7)"),
     "explicit-midpoint": Integrator(
         "explicit-midpoint", "ExplicitMidpoint", False, 2, None, "explicit midpoint (RK2)", stability=_taylor(2)
+    ),
+    "dopri5": Integrator(
+        "dopri5", "DOPRI5", False, 5, None, "Dormand-Prince 5(4), adaptive step (tolerances)", adaptive=True
+    ),
+    "ode23": Integrator(
+        "ode23", "ODE23", False, 3, None, "Bogacki-Shampine 3(2), adaptive step (tolerances)", adaptive=True
     ),
     "explicit-euler": Integrator(
         "explicit-euler", "ExplicitEuler", False, 1, None, "explicit Euler", stability=_taylor(1)
