@@ -105,9 +105,9 @@ def _cmd_integrators(args: argparse.Namespace) -> int:
             raise ValueError("a scenario file needs --metrics (e.g. --metrics peak:span1_mid.acceleration)")
         sc, metrics, shown = _load_scenario(args.scenario), args.metrics, None
     else:
-        sc, metrics = paper_crossing(), args.metrics or list(PAPER_METRICS)
+        sc, metrics = paper_crossing(), args.metrics or list(PAPER_METRICS) + ["peak-lp:Node11.acceleration"]
         shown = [m for m in CONVERGING_METRICS if m in metrics] or None
-    labels = list(INTEGRATORS) + ["reference"]
+    labels = (args.schemes or [n for n, i in INTEGRATORS.items() if not i.adaptive]) + ["reference"]
     rows = integrator_report(sc, labels, args.steps, args.reference_step, metrics)
     args.out.mkdir(parents=True, exist_ok=True)
     command = (
@@ -115,6 +115,7 @@ def _cmd_integrators(args: argparse.Namespace) -> int:
         + (f"{args.scenario} " if args.scenario else "")
         + f"--steps {' '.join(f'{h:g}' for h in args.steps)} --reference-step {args.reference_step:g}"
         + (f" --metrics {' '.join(args.metrics)}" if args.metrics else "")
+        + (f" --schemes {' '.join(args.schemes)}" if args.schemes else "")
     )
     (args.out / "integrators.md").write_text("# Integrator report\n\n" + report_markdown(rows, command))
     (args.out / "integrators.csv").write_text(report_csv(rows))
@@ -274,6 +275,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="instead: measured orders, stability limits and work-precision of every scheme on a smooth problem",
     )
     p.add_argument("--adaptive", action="store_true", help="instead: DOPRI5 at --tolerances on the paper crossing")
+    p.add_argument(
+        "--schemes", nargs="+", metavar="NAME", help="integrators to compare (default: every fixed-step one)"
+    )
     p.add_argument("--tolerances", type=float, nargs="+", default=[1e-4, 1e-6], help="relative tolerances (adaptive)")
     p.set_defaults(func=_cmd_integrators)
     p = sub.add_parser(

@@ -107,3 +107,26 @@ def test_sweep_metrics_equal_postproc_on_the_saved_result(tmp_path, car_crossing
     }
     assert record == expected  # the same functions on the same arrays, and JSON keeps every float64
     assert 0 < record["dlc:car.wheel.load"] < 1
+
+
+def test_band_limited_peak_and_the_cheapest_run_for_a_target():
+    from scenarios import Result
+    from scenarios.studies import evaluate
+    from scenarios.studies.integrator_report import Row, cheapest
+
+    fs = 2000.0
+    t = np.arange(0, 2.0, 1 / fs)
+    x = 0.3 * np.sin(2 * np.pi * 10 * t) + 0.2 * np.sin(2 * np.pi * 400 * t)  # 400 Hz: above the bands
+    r = Result(t, {"p.acceleration": x}, {"p.acceleration": "m/s^2"}, {})
+    values = evaluate(r, ["peak:p.acceleration", "peak-lp:p.acceleration"])
+    assert values["peak:p.acceleration"] > 0.45
+    # the 10 Hz part alone, its peak 0.3 (4th-order Butterworth at 100 Hz: 400 Hz at -48 dB, 0.8 %)
+    assert values["peak-lp:p.acceleration"] == pytest.approx(0.3, rel=0.01)
+    rows = [
+        Row("a", 2e-3, "ok", 1.0, {"ovl:x": 0.3, "dyn-rms:b": 0.001}, {}),
+        Row("b", 1e-3, "ok", 2.0, {"ovl:x": 0.1, "dyn-rms:b": 0.005}, {}),
+        Row("c", 5e-4, "ok", 3.0, {"ovl:x": 0.05, "dyn-rms:b": 0.001}, {}),
+        Row("d", 2e-3, "failed: x", 0.5, {}, {}),
+    ]
+    assert cheapest(rows).label == "b"  # a misses 0.2 dB; b is cheaper than c
+    assert cheapest(rows[:1]) is None

@@ -87,6 +87,25 @@ def _names(rows: list[Row]) -> list[str]:
     return next((list(r.errors) for r in rows if r.errors), [])
 
 
+#: The issue's target accuracy: OVL within 0.2 dB, dynamic reactions within 1 %.
+TARGETS = {"ovl": 0.2, "dyn-rms": 0.01}
+
+
+def cheapest(rows: list[Row], targets: dict[str, float] = TARGETS) -> Row | None:
+    """The run of least wall time whose errors on every metric of the ``targets`` kinds (by the
+    metric's kind: ``"ovl"`` in dB, ``"dyn-rms"`` relative) lie within them; ``None`` if none."""
+    names = [m for m in _names(rows) if m.split(":", 1)[0] in targets]
+    good = [
+        r
+        for r in rows
+        if r.status == "ok"
+        and r.errors
+        and names
+        and all(abs(r.errors[m]) <= targets[m.split(":", 1)[0]] for m in names)
+    ]
+    return min(good, key=lambda r: r.wall_time_s) if good else None
+
+
 def report_markdown(rows: list[Row], command: str) -> str:
     names = _names(rows)
     head = (
@@ -105,6 +124,13 @@ def report_markdown(rows: list[Row], command: str) -> str:
     for r in rows:
         cells = [f"{r.errors[m]:+.2e}" if r.errors else "" for m in names]
         lines.append(f"| {r.label} | {r.step_size:g} | {r.status} | {r.wall_time_s:.2f} | " + " | ".join(cells) + " |")
+    best = cheapest(rows)
+    goal = ", ".join(f"{k} within {v:g} {'dB' if k == 'ovl' else '(relative)'}" for k, v in TARGETS.items())
+    lines += [
+        "",
+        f"Cheapest run meeting the target ({goal}): "
+        + (f"**{best.label} at {best.step_size:g} s**, {best.wall_time_s:.2f} s wall." if best else "none."),
+    ]
     return "\n".join(lines) + "\n"
 
 

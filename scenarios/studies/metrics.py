@@ -10,6 +10,8 @@ load of any wheel). Names are checked against the channels a scenario will produ
 Kinds (each an entry of ``KINDS``, with its unit and whether it is a level in dB):
 
 - ``peak`` max |x|, ``max``, ``min``, ``rms`` of a channel [channel's unit];
+- ``peak-lp`` max |x| of the channel low-passed at 100 Hz (4th-order Butterworth, zero phase),
+  the band-limited peak that converges with the step [channel's unit];
 - ``ovl`` the overall vibration level of an acceleration channel: JIS C 1510 vertical
   weighting, 21 one-third-octave bands 1-100 Hz (IEC 61260-1), energy sum (paper Eq. 13)
   [dB re 1e-5 m/s^2];
@@ -59,6 +61,25 @@ def _ovl(result: Result, channel: str) -> float:
     return postproc.overall_level(levels)
 
 
+#: [Hz] the top of the paper's 1/3-octave bands (the 100 Hz band), where ``peak-lp`` cuts off.
+PEAK_LOWPASS_HZ = 100.0
+
+
+def _peak_lowpass(result: Result, channel: str) -> float:
+    """max |x| of the channel low-passed at ``PEAK_LOWPASS_HZ`` (4th-order Butterworth, zero
+    phase): a peak of the band of interest, which converges with the step, where the raw
+    sampled peak of content above it depends on where the samples fall."""
+    from scipy import signal
+
+    fs = result.sampling_rate
+    if fs <= 2 * PEAK_LOWPASS_HZ:
+        raise ValueError(
+            f"metric peak-lp:{channel}: the sampling rate {fs:g} Hz must exceed {2 * PEAK_LOWPASS_HZ:g} Hz"
+        )
+    sos = signal.butter(4, PEAK_LOWPASS_HZ, fs=fs, output="sos")
+    return float(np.abs(signal.sosfiltfilt(sos, result[channel])).max())
+
+
 def _dynamic(result: Result, bearing: str):
     return postproc.reaction_summary(result[f"{bearing}.reaction"], result[f"{bearing}.reaction_quasistatic"])
 
@@ -70,6 +91,9 @@ KINDS: dict[str, MetricKind] = {
         MetricKind("max", lambda r, c: float(r[c].max()), "channel", None, False, "maximum", max),
         MetricKind("min", lambda r, c: float(r[c].min()), "channel", None, False, "minimum", min),
         MetricKind("rms", lambda r, c: float(np.sqrt(np.mean(r[c] ** 2))), "channel", None, False, "root mean square"),
+        MetricKind(
+            "peak-lp", _peak_lowpass, "channel", None, False, "max |x| low-passed at 100 Hz (band-limited peak)", max
+        ),
         MetricKind(
             "ovl", _ovl, "channel", "dB", True, "JIS overall vibration level (paper Eq. 13)", max, ".acceleration"
         ),
