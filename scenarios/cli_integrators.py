@@ -22,6 +22,7 @@ def order_report(args: argparse.Namespace) -> int:
         for name in ("newmark", "generalized-alpha", "trapezoidal-index2", "rk33", "rk44", "rk67")
     }
     ladders["explicit-midpoint"] = [H / 8, H / 16, H / 32]
+    ladders["velocity-verlet"] = [H / 4, H / 8, H / 16]
     ladders["explicit-euler"] = [H / 32, H / 64, H / 128]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -41,6 +41,12 @@ def test_integrator_report_rows_and_failures(scenario):
     # the same scheme at the same step: Exudyn's Newmark and the reference agree (1e-4 bound)
     for m in PAPER_METRICS:
         assert newmark.errors[m] == pytest.approx(reference.errors[m], abs=1e-4)
+    # whole-record errors on the 2 ms grid: the states and every observed channel, the same scheme alike
+    bearings = {f"{b}.reaction" for b in scenario.bridge.bearing_names}
+    assert set(newmark.trajectory) == {"states", "Node11.acceleration", "Node74.acceleration"} | bearings
+    for c, e in newmark.trajectory.items():
+        assert e == pytest.approx(reference.trajectory[c], rel=1e-2, abs=1e-6), c
+    assert rk44.trajectory["states"] < 1e-2 and newmark.n_steps == 750
     md, csv = report_markdown(rows, "vbi integrators"), report_csv(rows)
     assert "| explicit-euler | 0.002 | above the stability limit" in md and csv.count("\n") == 5
 

@@ -101,6 +101,15 @@ INTEGRATORS: dict[str, Integrator] = {
     "ode23": Integrator(
         "ode23", "ODE23", False, 3, None, "Bogacki-Shampine 3(2), adaptive step (tolerances)", adaptive=True
     ),
+    "velocity-verlet": Integrator(
+        "velocity-verlet",
+        "VelocityVerlet",
+        False,
+        2,
+        None,
+        "Exudyn's velocity Verlet (marked in development in Exudyn 1.13): nominally 2, measured 1.4 and 1.2 "
+        "on the damped smooth problem (docs/integrators/orders.md)",
+    ),
     "explicit-euler": Integrator(
         "explicit-euler", "ExplicitEuler", False, 1, None, "explicit Euler", stability=_taylor(1)
     ),

@@ -6,7 +6,7 @@ from __future__ import annotations
 import time as _time
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -20,7 +20,9 @@ from .metrics import check_metric, evaluate, is_level, metric_errors
 class Row:
     """One integrator at one step: status ("ok", "failed: ...", "unstable ...", or "above the
     stability limit ..." for an explicit scheme run beyond its predicted limit), wall time [s],
-    metric values and their errors against the reference."""
+    metric values and their errors against the reference; ``trajectory`` the whole-record RMS
+    error [-] of the states and of each observed channel on the coarsest step's grid
+    (``orders.trajectory_error``), and ``n_steps`` for the cost per step."""
 
     label: str
     step_size: float
@@ -28,18 +30,50 @@ class Row:
     wall_time_s: float
     errors: dict[str, float]
     values: dict[str, float]
+    trajectory: dict[str, float] = field(default_factory=dict)
+    n_steps: int = 0
 
 
-def _run_case(scenario: Scenario, engine: str, options, names) -> tuple[str, float, dict]:
+def observed_channels(result) -> list[str]:
+    """The deck points' accelerations and the bearings' reactions of a result."""
+    return [
+        c for c in result.channels if (c.endswith(".acceleration") and c.count(".") == 1) or c.endswith(".reaction")
+    ]
+
+
+def trajectory_errors(result, reference, grid: np.ndarray) -> dict[str, float]:
+    """RMS over ``grid`` of each observed channel's error, relative to the reference's RMS, and
+    of the states (``"states"``: modal and vehicle displacements)."""
+    from .orders import state_history
+
+    def at(r, values):
+        k = np.rint(grid / (r.time[1] - r.time[0])).astype(int)
+        return values[k]
+
+    out = {
+        "states": float(
+            np.sqrt(
+                np.mean((at(result, state_history(result)) - at(reference, state_history(reference))) ** 2)
+                / np.mean(at(reference, state_history(reference)) ** 2)
+            )
+        )
+    }
+    for c in observed_channels(reference):
+        ref = at(reference, reference[c])
+        out[c] = float(np.sqrt(np.mean((at(result, result[c]) - ref) ** 2) / np.mean(ref**2)))
+    return out
+
+
+def _run_case(scenario: Scenario, engine: str, options, names):
     t0 = _time.perf_counter()
     try:
         result = run(scenario, engine=engine, options=options)
     except SolverError as err:
-        return f"failed: {str(err).splitlines()[0][:120]}", _time.perf_counter() - t0, {}
+        return f"failed: {str(err).splitlines()[0][:120]}", _time.perf_counter() - t0, {}, None
     values = evaluate(result, names)
     if not all(np.isfinite(v) for v in values.values()):
-        return "unstable (non-finite result)", _time.perf_counter() - t0, {}
-    return "ok", _time.perf_counter() - t0, values
+        return "unstable (non-finite result)", _time.perf_counter() - t0, {}, None
+    return "ok", _time.perf_counter() - t0, values, result
 
 
 def integrator_report(
@@ -62,7 +96,10 @@ def integrator_report(
         if label != "reference":
             get_integrator(label)
     progress(f"converged solution: reference engine at {reference_step:g} s ...")
-    ref = evaluate(run(scenario.with_(step_size=reference_step), engine="reference"), metric_names)
+    scenario = scenario.with_(record_modal=True)  # the states, for the trajectory errors
+    ref_result = run(scenario.with_(step_size=reference_step), engine="reference")
+    ref = evaluate(ref_result, metric_names)
+    grid = np.arange(0.0, ref_result.time[-1] + 1e-12, max(steps))
     rows = []
     for label in integrators:
         for h in steps:
@@ -71,14 +108,16 @@ def integrator_report(
             )
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)  # the limit is reported in the status instead
-                status, wall, values = _run_case(scenario.with_(step_size=h), engine, options, metric_names)
+                status, wall, values, result = _run_case(scenario.with_(step_size=h), engine, options, metric_names)
             integ = None if label == "reference" else get_integrator(label)
             known = integ is not None and (integ.implicit or integ.stability is not None)
             limit = predicted_limit(scenario, integ) if known else float("inf")  # rk67: no polynomial here
             if status == "ok" and h > limit:
                 status = f"above the stability limit {limit:.3g} s"
             errors = metric_errors(values, ref) if values else {}
-            rows.append(Row(label, h, status, wall, errors, values))
+            trajectory = trajectory_errors(result, ref_result, grid) if result is not None else {}
+            n = len(result.time) - 1 if result is not None else 0
+            rows.append(Row(label, h, status, wall, errors, values, trajectory, n))
             progress(f"  {label:<24} h = {h:<8g} {status:<10} {wall:6.2f} s")
     return rows
 
@@ -108,6 +147,7 @@ def cheapest(rows: list[Row], targets: dict[str, float] = TARGETS) -> Row | None
 
 def report_markdown(rows: list[Row], command: str) -> str:
     names = _names(rows)
+    tnames = next((list(r.trajectory) for r in rows if r.trajectory), [])
     head = (
         "| integrator | step [s] | status | wall [s] | "
         + " | ".join(f"{m} [{'dB' if is_level(m) else 'rel.'}]" for m in names)
@@ -124,6 +164,23 @@ def report_markdown(rows: list[Row], command: str) -> str:
     for r in rows:
         cells = [f"{r.errors[m]:+.2e}" if r.errors else "" for m in names]
         lines.append(f"| {r.label} | {r.step_size:g} | {r.status} | {r.wall_time_s:.2f} | " + " | ".join(cells) + " |")
+    if tnames:
+        lines += [
+            "",
+            "Whole-record RMS errors on the coarsest step's grid, relative to the reference's RMS (errors that "
+            "converge with the step), and the cost per step:",
+            "",
+            "| integrator | step [s] | us/step | " + " | ".join(f"{c} [-]" for c in tnames) + " |",
+            "|" + "---|" * (3 + len(tnames)),
+        ]
+        for r in rows:
+            if r.trajectory:
+                cost = 1e6 * r.wall_time_s / r.n_steps
+                lines.append(
+                    f"| {r.label} | {r.step_size:g} | {cost:.0f} | "
+                    + " | ".join(f"{r.trajectory[c]:.2e}" for c in tnames)
+                    + " |"
+                )
     best = cheapest(rows)
     goal = ", ".join(f"{k} within {v:g} {'dB' if k == 'ovl' else '(relative)'}" for k, v in TARGETS.items())
     lines += [
