@@ -57,8 +57,12 @@ class ContactTables:
         k = int(round(t / self.h))
         if 0 <= k < len(self.times) and abs(t - k * self.h) <= 1e-9 * max(1.0, abs(t)):
             return self.phi[k], self.dphi[k], self.r[k], self.dr[k]
+        last = self.__dict__.get("_off_grid")
+        if last is not None and last[0] == t:  # Runge-Kutta stages share their mid-step time
+            return last[1]
         phi, dphi, r, dr, _ = self._geometry(np.array([t]))
-        return phi[0], dphi[0], r[0], dr[0]
+        self._off_grid = (t, (phi[0], dphi[0], r[0], dr[0]))
+        return self._off_grid[1]
 
     # ------------------------------------------------------------------ the kernel
     def loads(self, t, q, dq, y, dy, lift_off: bool, geometry=None):
