@@ -30,6 +30,9 @@ def test_modal_channels_are_promised_with_units(car_crossing):
     n = car_crossing.bridge.n_modes
     assert channels["modal.1.displacement"] == "m*kg^0.5" and channels[f"modal.{n}.acceleration"] == "m*kg^0.5/s^2"
     assert not any(c.startswith("modal.") for c in expected_channels(car_crossing))
+    from scenarios.crossing.result import describe
+
+    assert describe("modal.1.acceleration").startswith("modal coordinate")  # not a deck point's description
 
 
 def test_the_field_at_a_node_is_that_node_s_channel(recorded):

@@ -145,6 +145,8 @@ DESCRIPTIONS = {
 
 
 def describe(channel: str) -> str:
+    if channel.startswith("modal."):  # Scenario.record_modal
+        return "modal coordinate of the bridge (mass-normalised shapes)"
     return next((d for s, d in DESCRIPTIONS.items() if channel.endswith(s)), "")
 
 

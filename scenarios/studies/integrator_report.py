@@ -41,23 +41,18 @@ def observed_channels(result) -> list[str]:
     ]
 
 
-def trajectory_errors(result, reference, grid: np.ndarray) -> dict[str, float]:
+def trajectory_errors(result, reference, grid: np.ndarray, reference_states: np.ndarray | None = None) -> dict:
     """RMS over ``grid`` of each observed channel's error, relative to the reference's RMS, and
-    of the states (``"states"``: modal and vehicle displacements)."""
+    of the states (``"states"``: modal and vehicle displacements); ``reference_states`` (the
+    reference's ``state_history`` on ``grid``) saves recomputing them for every run."""
     from .orders import state_history
 
     def at(r, values):
-        k = np.rint(grid / (r.time[1] - r.time[0])).astype(int)
-        return values[k]
+        return values[np.rint(grid / (r.time[1] - r.time[0])).astype(int)]
 
-    out = {
-        "states": float(
-            np.sqrt(
-                np.mean((at(result, state_history(result)) - at(reference, state_history(reference))) ** 2)
-                / np.mean(at(reference, state_history(reference)) ** 2)
-            )
-        )
-    }
+    ref_states = at(reference, state_history(reference)) if reference_states is None else reference_states
+    states = at(result, state_history(result))
+    out = {"states": float(np.sqrt(np.mean((states - ref_states) ** 2) / np.mean(ref_states**2)))}
     for c in observed_channels(reference):
         ref = at(reference, reference[c])
         out[c] = float(np.sqrt(np.mean((at(result, result[c]) - ref) ** 2) / np.mean(ref**2)))
@@ -100,6 +95,9 @@ def integrator_report(
     ref_result = run(scenario.with_(step_size=reference_step), engine="reference")
     ref = evaluate(ref_result, metric_names)
     grid = np.arange(0.0, ref_result.time[-1] + 1e-12, max(steps))
+    from .orders import state_history
+
+    ref_states = state_history(ref_result)[np.rint(grid / reference_step).astype(int)]
     rows = []
     for label in integrators:
         for h in steps:
@@ -115,7 +113,7 @@ def integrator_report(
             if status == "ok" and h > limit:
                 status = f"above the stability limit {limit:.3g} s"
             errors = metric_errors(values, ref) if values else {}
-            trajectory = trajectory_errors(result, ref_result, grid) if result is not None else {}
+            trajectory = trajectory_errors(result, ref_result, grid, ref_states) if result is not None else {}
             n = len(result.time) - 1 if result is not None else 0
             rows.append(Row(label, h, status, wall, errors, values, trajectory, n))
             progress(f"  {label:<24} h = {h:<8g} {status:<10} {wall:6.2f} s")
