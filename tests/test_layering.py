@@ -70,7 +70,11 @@ LAYERS = (
 )
 #: Modules that may import Exudyn, numba (compiled loops, cached on disk) and matplotlib.
 EXUDYN_MODULES = {"bridge_ffrf.exudyn_body", "vehicles.exudyn_build", "scenarios.engines.exudyn_engine"}
-NUMBA_MODULES = {"scenarios.crossing.contact_forces", "scenarios.engines.newmark_loop"}
+NUMBA_MODULES = {
+    "scenarios.crossing.contact_forces",
+    "scenarios.engines.newmark_loop",
+    "scenarios.engines.table_kernels",
+}
 
 
 def modules() -> dict[str, Path]:
@@ -181,11 +185,7 @@ def test_every_sub_package_is_in_a_layer():
 @pytest.mark.parametrize("prefix", list(PLACES))
 def test_a_layer_imports_only_the_layers_before_it(prefix):
     violations = [
-        f"{m} imports {t}"
-        for m in MODULES
-        if prefix_of(m) == prefix
-        for t in sorted(GRAPH[m])
-        if not may_import(m, t)
+        f"{m} imports {t}" for m in MODULES if prefix_of(m) == prefix for t in sorted(GRAPH[m]) if not may_import(m, t)
     ]
     assert not violations, f"{violations} (LAYERS in tests/test_layering.py: only the layers before it)"
 

@@ -62,7 +62,12 @@ def _field_of(vehicle, value: float) -> str | None:
 
 def check_magnitudes(vehicle, who: str) -> None:
     """``ValueError`` naming the parameter (and the vehicle's field holding it, where one does)
-    when a magnitude of ``vehicle`` lies outside ``RANGES``, or its rigid-ground frequencies do."""
+    when a magnitude of ``vehicle`` lies outside ``RANGES``, or its rigid-ground frequencies do.
+    A frozen vehicle found plausible once is not checked again (a traffic stream passes each
+    vehicle to every window it drives in)."""
+    kept = getattr(vehicle, "__dict__", {})
+    if kept.get("_plausible"):
+        return
     model = vehicle.model()
     owner = type(vehicle).__name__
     for kind, what, value in _quantities(model):
@@ -84,3 +89,5 @@ def check_magnitudes(vehicle, who: str) -> None:
                 f"ground, outside {lo:g} .. {hi:g} Hz (road vehicles: about 1 to 30 Hz); check the units of its "
                 "masses [kg], inertias [kg m^2] and stiffnesses [N/m]"
             )
+    if dataclasses.is_dataclass(vehicle) and vehicle.__dataclass_params__.frozen:
+        kept["_plausible"] = True

@@ -85,8 +85,8 @@ def run(args: argparse.Namespace) -> int:
             f"vbi traffic --grade: {args.spec}'s design report needs the full run's channels; drop --grade"
         )
     ground = _ground(namespace.get("ground"), args.soil, args.receivers, args.spec)
-    if ground is not None:
-        spec = spec.with_(reductions={**spec.reductions, "ground": ground})
+    if ground is not None:  # the receivers read the reactions or footing forces: every channel computed
+        spec = spec.with_(reductions={**spec.reductions, "ground": ground}, channels=None)
     say = None if args.quiet else print
     options = f"{args.soil}|{args.receivers}".encode() if ground is not None else b""
     fingerprint = hashlib.sha256(args.spec.read_bytes() + options + (args.grade or "").encode()).hexdigest()

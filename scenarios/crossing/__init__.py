@@ -5,7 +5,15 @@ contact tables, built once), the one channel builder and ``Result``.
 Nothing here imports Exudyn or an engine; the engines (``scenarios.engines``) build on it.
 """
 
-from .channels import RunRecord, States, body_channel_stems, expected_channels, linear_body_states, make_result
+from .channels import (
+    RunRecord,
+    States,
+    all_channels,
+    body_channel_stems,
+    expected_channels,
+    linear_body_states,
+    make_result,
+)
 from .contact import ContactTables
 from .errors import SolverError
 from .prepare import Prepared, prepare
@@ -35,6 +43,7 @@ __all__ = [
     "VehiclePass",
     "Wheels",
     "body_channel_stems",
+    "all_channels",
     "expected_channels",
     "from_xarray",
     "linear_body_states",

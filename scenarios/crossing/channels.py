@@ -32,13 +32,19 @@ import scipy
 
 from bridge_ffrf import validation
 
-from .footing_channels import add_footing_channels, footing_units
-from .forces import add_force_channels, force_units
+from .channel_names import (  # noqa: F401  (body_channel_stems, all_channels: named here too)
+    MODAL_UNIT,
+    all_channels,
+    body_channel_stems,
+    expected_channels,
+    reaction_units,
+    varying_speed,
+)
+from .footing_channels import add_footing_channels
+from .forces import add_force_channels
 from .prepare import Prepared
 from .result import Result
 from .state import State
-
-MODAL_UNIT = "m*kg^0.5"  # a modal coordinate of mass-normalised shapes
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,50 +93,9 @@ def linear_body_states(prepared: Prepared, y: np.ndarray, ddy: np.ndarray) -> di
     return {stem: (y[:, i], ddy[:, i]) for i, stem in enumerate(prepared.coordinates)}
 
 
-def body_channel_stems(scenario, vehicles=None) -> list[str]:
-    """``"<vehicle>.<body>.<dof>"`` of every vehicle body DOF, the keys ``States.bodies`` must have
-    (``vehicles``: the passes' models if built, as ``Prepared.vehicles``)."""
-    vehicles = [p.vehicle.model() for p in scenario.passes] if vehicles is None else vehicles
-    return [f"{p.name}.{b}.{d}" for p, m in zip(scenario.passes, vehicles, strict=True) for b, d in m.coordinates]
-
-
-def varying_speed(scenario) -> bool:
-    """Whether a pass changes speed: its tyres then load the deck along x, and every bearing
-    has a longitudinal reaction channel ``<bearing>.reaction_x``."""
-    return any(p.speed.varies for p in scenario.passes)
-
-
-def expected_channels(scenario, vehicles=None) -> dict[str, str]:
-    """Every channel a run of ``scenario`` gives, with its unit, known before running
-    (``vehicles``: the passes' models if built, as ``Prepared.vehicles``)."""
-    modal = scenario.bridge
-    vehicles = [p.vehicle.model() for p in scenario.passes] if vehicles is None else vehicles
-    out = {}
-    for o in scenario.observe:
-        if isinstance(o, str) and o in modal.bearing_names:
-            continue
-        name = o if isinstance(o, str) else o[0]
-        out.update({f"{name}.displacement": "m", f"{name}.velocity": "m/s", f"{name}.acceleration": "m/s^2"})
-    for stem in body_channel_stems(scenario, vehicles):
-        unit = "m" if stem.endswith(".z") else "rad"
-        out.update({f"{stem}.displacement": unit, f"{stem}.acceleration": f"{unit}/s^2"})
-    for p, model in zip(scenario.passes, vehicles, strict=True):
-        for t in model.tyres:
-            out.update({f"{p.name}.{t.name}.load": "N", f"{p.name}.{t.name}.contact": "-"})
-    for b in modal.bearing_names:
-        out.update({f"{b}.reaction": "N", f"{b}.reaction_quasistatic": "N"})
-        if varying_speed(scenario):
-            out[f"{b}.reaction_x"] = "N"
-    out.update(footing_units(modal))
-    out.update(force_units(scenario))
-    if scenario.record_modal:
-        for k in range(1, modal.n_modes + 1):
-            out.update({f"modal.{k}.displacement": MODAL_UNIT, f"modal.{k}.acceleration": f"{MODAL_UNIT}/s^2"})
-    return out
-
-
 def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result:
-    """Named channels (see the module docstring) and metadata from an engine's states."""
+    """Named channels (see the module docstring) and metadata from an engine's states: every
+    channel, or those of ``Scenario.channels`` (the groups none of them is in are not computed)."""
     scenario = prepared.scenario
     modal = scenario.bridge
     tables = prepared.tables
@@ -140,25 +105,10 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         raise RuntimeError(
             f"engine {record.engine!r} returned body states {sorted(states.bodies)}, expected {expected}"
         )
+    chosen = None if scenario.channels is None else frozenset(scenario.channels)
+    wanted = (lambda names: True) if chosen is None else (lambda names: not chosen.isdisjoint(names))
     channels, units = {}, {}
-    points = []  # (name, mode-shape row) of every observed deck point
-    for o in scenario.observe:
-        if isinstance(o, str) and o in modal.bearing_names:
-            continue
-        if isinstance(o, str):
-            phi = modal.mode_shapes[modal.node_index(o), 2, :][None, :]
-            name = o
-        else:
-            name, x, yy = o
-            phi, _ = prepared.deck.rows(np.array([x]), np.array([yy])).modal(modal.mode_shapes)
-        points.append((name, phi[0]))
-    rows = np.column_stack([phi for _, phi in points]) if points else np.zeros((modal.n_modes, 0))
-    quantities = (("displacement", q, "m"), ("velocity", dq, "m/s"), ("acceleration", ddq, "m/s^2"))
-    values = [-(series @ rows) for _, series, _ in quantities]  # downward positive; one pass per history
-    for i, (name, _) in enumerate(points):
-        for (quantity, _, unit), v in zip(quantities, values, strict=True):
-            channels[f"{name}.{quantity}"] = v[:, i]
-            units[f"{name}.{quantity}"] = unit
+    _add_points(prepared, states, wanted, channels, units)
     for stem in expected:  # vehicle DOFs: upward / right-handed positive
         unit = "m" if stem.endswith(".z") else "rad"
         disp, acc = states.bodies[stem]
@@ -173,8 +123,9 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         channels[f"{wname}.contact"] = contact[:, j].astype(float)
         units[f"{wname}.load"], units[f"{wname}.contact"] = "N", "-"
     _warn_lift_off(tables.wheels.names, states.time, contact)
-    _add_reactions(modal, tables, (q, dq, ddq), loads, channels, units)
-    add_force_channels(prepared, q, loads, channels, units)
+    if wanted(reaction_units(scenario)):
+        _add_reactions(modal, tables, (q, dq, ddq), loads, channels, units)
+    add_force_channels(prepared, q, loads, channels, units, chosen)
     if scenario.record_modal:
         for k in range(modal.n_modes):
             channels[f"modal.{k + 1}.displacement"], units[f"modal.{k + 1}.displacement"] = q[:, k], MODAL_UNIT
@@ -182,6 +133,9 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
                 ddq[:, k],
                 f"{MODAL_UNIT}/s^2",
             )
+    if chosen is not None:
+        channels = {c: x for c, x in channels.items() if c in chosen}
+        units = {c: u for c, u in units.items() if c in chosen}
     promised = expected_channels(scenario, prepared.vehicles)
     if units != promised:  # the promise every engine keeps (and metrics rely on)
         raise RuntimeError(f"channels differ from expected_channels: {sorted(set(units) ^ set(promised))}")
@@ -211,6 +165,36 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
         **record.extra,
     }
     return Result(states.time, channels, units, meta, _final_state(prepared, states))
+
+
+def _add_points(prepared: Prepared, states: States, wanted, channels: dict, units: dict) -> None:
+    """The observed deck points' displacement, velocity and acceleration (downward positive),
+    if ``wanted`` (a test on channel names) wants any of them."""
+    modal, scenario = prepared.scenario.bridge, prepared.scenario
+    points = []  # (name, mode-shape row) of every observed deck point
+    for o in scenario.observe:
+        if isinstance(o, str) and o in modal.bearing_names:
+            continue
+        if isinstance(o, str):
+            phi = modal.mode_shapes[modal.node_index(o), 2, :][None, :]
+            name = o
+        else:
+            name, x, yy = o
+            phi, _ = prepared.deck.rows(np.array([x]), np.array([yy])).modal(modal.mode_shapes)
+        points.append((name, phi[0]))
+    quantities = (
+        ("displacement", states.q, "m"),
+        ("velocity", states.dq, "m/s"),
+        ("acceleration", states.ddq, "m/s^2"),
+    )
+    if not points or not wanted({f"{name}.{quantity}" for name, _ in points for quantity, _, _ in quantities}):
+        return
+    rows = np.column_stack([phi for _, phi in points])
+    values = [-(series @ rows) for _, series, _ in quantities]  # downward positive; one pass per history
+    for i, (name, _) in enumerate(points):
+        for (quantity, _, unit), v in zip(quantities, values, strict=True):
+            channels[f"{name}.{quantity}"] = v[:, i]
+            units[f"{name}.{quantity}"] = unit
 
 
 def _final_state(prepared: Prepared, states: States) -> State | None:

@@ -49,8 +49,11 @@ class ContactTables:
         deck: DeckInterpolator,
         modal_rows: bool = True,
         reuse: Reuse | None = None,
+        kernels=None,
     ):
         self.modal = modal
+        # deck_rows(deck, x, y), road_surface(road, x, track), wheel_columns: the same numbers, faster
+        self.kernels = kernels
         self.road = road
         self.wheels = wheels
         self.h = float(h)
@@ -84,9 +87,12 @@ class ContactTables:
         x, v, a = w.kinematics(times)  # (nt, nw)
         nt, nw = x.shape
         points = (x.ravel(), np.tile(w.y, nt))
-        rows = self.shared(
-            lambda: ("rows", id(self.deck), digest(x), digest(w.y)), lambda: self.deck.rows(*points), self.deck
+        make = (
+            (lambda: self.deck.rows(*points))
+            if self.kernels is None
+            else (lambda: self.kernels.deck_rows(self.deck, *points))
         )
+        rows = self.shared(lambda: ("rows", id(self.deck), digest(x), digest(w.y)), make, self.deck)
         m = self.modal.n_modes
         shape = (nt, nw, m)
         phi = dphi = None
@@ -94,9 +100,12 @@ class ContactTables:
             phi, dphi = (g.reshape(shape) for g in rows.modal(self.modal.mode_shapes))
         r = np.zeros((nt, nw))
         dr = np.zeros((nt, nw))
-        for j in range(nw):
-            r[:, j] = self.road.elevation(x[:, j], w.track[j])
-            dr[:, j] = self.road.slope(x[:, j], w.track[j])
+        for track in dict.fromkeys(w.track):  # the wheels on one path read it in one call
+            on = [j for j in range(nw) if w.track[j] == track]
+            if self.kernels is None:
+                r[:, on], dr[:, on] = self.road.surface(x[:, on], track)
+            else:
+                r[:, on], dr[:, on] = self.kernels.road_surface(self.road, x[:, on], track)
         mu = phix = lrows = None
         if w.varying_speed:
             lrows = self.shared(

@@ -14,7 +14,6 @@ Per footing (``ModalBridge.footings``; ``bridge_ffrf.foundations``):
 
 from __future__ import annotations
 
-
 from bridge_ffrf.fe.footings import ROCKING, VERTICAL
 
 

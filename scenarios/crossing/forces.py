@@ -42,6 +42,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .composite import COMPOSITE, composite_channels
+from .deck_forces import DECK, deck_channels
 from .force_points import (  # noqa: F401  member_lines and point_x: the force points, named here too
     ForcePoint,
     member_lines,
@@ -50,7 +51,6 @@ from .force_points import (  # noqa: F401  member_lines and point_x: the force p
     resolve,
     resolve_forces,
 )
-from .deck_forces import DECK, deck_channels
 
 #: name -> description of the force recoveries ``Scenario.force_method`` can name.
 FORCE_METHODS = {
@@ -151,12 +151,28 @@ def force_units(scenario) -> dict[str, str]:
 
 def _wheel_matrix(rows, lookup: np.ndarray, n_load: int) -> sp.csr_matrix:
     """Sparse (n_points, n_load): a point's shape-function weights on the load DOFs."""
-    cols = lookup[rows.nodes, rows.dofs]
+    cols = _load_columns(rows, lookup)
     used = rows.weights != 0.0
-    if np.any(cols[used] < 0):
-        raise RuntimeError("a wheel loads a DOF without static element forces (internal error)")
     point = np.repeat(np.arange(len(rows.nodes)), rows.nodes.shape[1]).reshape(rows.nodes.shape)
     return sp.csr_matrix((rows.weights[used], (point[used], cols[used])), shape=(len(rows.nodes), n_load))
+
+
+def _load_columns(rows, lookup: np.ndarray) -> np.ndarray:
+    """The load DOF of every entry of the rows (n_points, k); -1 where none (only zero weights may)."""
+    cols = lookup.ravel()[rows.nodes * lookup.shape[1] + rows.dofs]
+    if np.any((cols < 0) & (rows.weights != 0.0)):
+        raise RuntimeError("a wheel loads a DOF without static element forces (internal error)")
+    return cols
+
+
+def _at_points(rows, lookup: np.ndarray, influence: np.ndarray, kernels=None) -> np.ndarray:
+    """``influence`` (n_load, k) at the rows' points, (n_points, k): the sparse product of their
+    weights on the load DOFs, or the same sums compiled (``kernels.wheel_columns``)."""
+    if kernels is not None:
+        out = kernels.wheel_columns(_load_columns(rows, lookup), rows.weights, influence)
+        if out is not None:
+            return out
+    return _wheel_matrix(rows, lookup, len(influence)) @ influence
 
 
 def _force_tables(bridge, names: tuple, method: str):
@@ -182,28 +198,42 @@ def _force_tables(bridge, names: tuple, method: str):
     return kept[names, method]
 
 
-def add_force_channels(prepared, q: np.ndarray, loads: np.ndarray, channels: dict, units: dict) -> None:
+def add_force_channels(prepared, q: np.ndarray, loads: np.ndarray, channels: dict, units: dict, chosen=None) -> None:
     """Force channels and their quasi-static companions from the modal coordinates ``q``
-    (n_t, n_modes) and the wheel loads ``loads`` (n_t, n_wheels) [N] of a run."""
+    (n_t, n_modes) and the wheel loads ``loads`` (n_t, n_wheels) [N] of a run; ``chosen``: the
+    channel names to compute (``Scenario.channels``), default every one. A chosen channel is the
+    very number of a run of every channel: the sums keep their shapes (the columns not chosen
+    hold zeros), so they are carried out in the same order."""
     scenario = prepared.scenario
     if not scenario.forces:
         return
     bridge, tables = scenario.bridge, prepared.tables
     forces = bridge.element_forces
     specs, modal, static, residual, lookup = _force_tables(bridge, tuple(scenario.forces), scenario.force_method)
+    pick = [c for c, spec in enumerate(specs) if chosen is None or spec.name in chosen]
+    pick_quasi = [c for c, spec in enumerate(specs) if chosen is None or spec.name + QUASISTATIC in chosen]
+    if not pick and not pick_quasi:
+        return
     nt, nw = loads.shape
-    Wz = _wheel_matrix(tables.rows, lookup, len(forces.load_nodes))
     W = tables.wheels.static_load
+    Wx = tables.longitudinal_rows if tables.wheels.varying_speed else None
+
+    def at_wheels(rows, influence, columns):  # (n_t, n_w, n_ch): the influence at each wheel, 0 off columns
+        out = np.zeros((len(rows.nodes), influence.shape[1]))
+        if columns:  # each column its own sums: those of every column
+            out[:, columns] = _at_points(rows, lookup, influence[:, columns], tables.kernels)
+        return out.reshape(nt, nw, -1)
+
     # vertical wheel loads act downward: the nodal force is -P
-    total = q @ modal.T - np.einsum("twc,tw->tc", (Wz @ residual).reshape(nt, nw, -1), loads)
-    quasi = -np.einsum("twc,w->tc", (Wz @ static).reshape(nt, nw, -1), W)
-    if tables.wheels.varying_speed:  # the tyres' longitudinal forces mu P along +x
-        Wx = _wheel_matrix(tables.longitudinal_rows, lookup, len(forces.load_nodes))
-        total += np.einsum("twc,tw->tc", (Wx @ residual).reshape(nt, nw, -1), tables.mu * loads)
-        quasi += np.einsum("twc,tw->tc", (Wx @ static).reshape(nt, nw, -1), tables.mu * W)
+    total = q @ modal.T - np.einsum("twc,tw->tc", at_wheels(tables.rows, residual, pick), loads)
+    quasi = -np.einsum("twc,w->tc", at_wheels(tables.rows, static, pick_quasi), W)
+    if Wx is not None:  # the tyres' longitudinal forces mu P along +x
+        total += np.einsum("twc,tw->tc", at_wheels(Wx, residual, pick), tables.mu * loads)
+        quasi += np.einsum("twc,tw->tc", at_wheels(Wx, static, pick_quasi), tables.mu * W)
     if prepared.deck.kind == "beam":  # wheels inside the point's element (``in_element_moment``)
         x = tables.wheels.kinematics(tables.times)[0]
-        for c, spec in enumerate(specs):
+        for c in sorted(set(pick) | set(pick_quasi)):
+            spec = specs[c]
             if spec.beta is None or not spec.beta.any():
                 continue
             dm, dv = in_element_moment(forces, spec.point, x)
@@ -211,5 +241,7 @@ def add_force_channels(prepared, q: np.ndarray, loads: np.ndarray, channels: dic
             total[:, c] += np.einsum("tw,tw->t", part, loads)
             quasi[:, c] += part @ W
     for c, spec in enumerate(specs):
-        channels[spec.name], units[spec.name] = total[:, c], spec.unit
-        channels[spec.name + QUASISTATIC], units[spec.name + QUASISTATIC] = quasi[:, c], spec.unit
+        if c in pick:
+            channels[spec.name], units[spec.name] = total[:, c], spec.unit
+        if c in pick_quasi:
+            channels[spec.name + QUASISTATIC], units[spec.name + QUASISTATIC] = quasi[:, c], spec.unit

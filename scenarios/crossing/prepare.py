@@ -78,12 +78,16 @@ class Prepared:
 MIN_STEPS_PER_CROSSING = 100
 
 
-def prepare(scenario: Scenario, layout: str, modal_rows: bool = True, reuse: Reuse | None = None) -> Prepared:
+def prepare(
+    scenario: Scenario, layout: str, modal_rows: bool = True, reuse: Reuse | None = None, kernels=None
+) -> Prepared:
     """Build deck interpolation, wheels (``layout``: see ``scenarios.crossing.wheels``), the
     time grid and the contact tables of ``scenario``. ``modal_rows=False`` leaves the tables'
     mode-shape rows (``ContactTables.phi``: steps x wheels x modes) to be made on first use, for
     an engine that gathers them from the interpolation rows as it steps. ``reuse``: what runs
-    before made that this one shares (``scenarios.crossing.reuse``).
+    before made that this one shares (``scenarios.crossing.reuse``). ``kernels``: the contact
+    tables' per-point evaluations compiled (``ContactTables``; the compiled engine's
+    ``scenarios.engines.table_kernels``), the same numbers.
 
     Refuses (``ValueError`` naming the quantity) probes off the deck, tyres off the road, a
     step too coarse for the crossing (``MIN_STEPS_PER_CROSSING``) and tables above the size
@@ -131,7 +135,7 @@ def prepare(scenario: Scenario, layout: str, modal_rows: bool = True, reuse: Reu
     _warn_shared_tracks(scenario)
     wheels = build_wheels(scenario, deck, layout, vehicles)
     check_road(scenario.road, wheels, n_steps * h)
-    tables = ContactTables(scenario.bridge, scenario.road, wheels, h, n_steps, deck, modal_rows, reuse)
+    tables = ContactTables(scenario.bridge, scenario.road, wheels, h, n_steps, deck, modal_rows, reuse, kernels)
     initial = initial_vehicle(scenario, tables, vehicles)
     coordinates = tuple(
         f"{p.name}.{b}.{d}" for p, model in zip(scenario.passes, vehicles, strict=True) for b, d in model.coordinates

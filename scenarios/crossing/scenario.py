@@ -20,7 +20,7 @@ from bridge_ffrf.reduction.modal import ModalBridge
 from vehicles.plausible import check_magnitudes
 
 from ..road import Road
-from .speed import ConstantSpeed, Speed
+from .speed import ConstantSpeed, Speed, SpeedChange
 from .state import State, check_modes
 
 DEFAULT_APPROACH_TIME = 0.5  # [s] of travel before the front axle reaches x = 0 (paper Fig. 12: entry at 0.5 s)
@@ -88,7 +88,8 @@ class VehiclePass:
             raise TypeError(
                 f"VehiclePass.vehicle must be a vehicle instance from `vehicles` (e.g. paper_truck()), got {what}"
             )
-        if not isinstance(self.speed, Speed):  # a number: checked here, so that errors name the pass's field
+        if not isinstance(self.speed, (ConstantSpeed, SpeedChange, Speed)):  # a number: checked here (the fast
+            # classes first: a Protocol's isinstance is slow), so that errors name the pass's field
             v.positive("VehiclePass", "speed", self.speed, "m/s")
             object.__setattr__(self, "speed", ConstantSpeed(self.speed))
         v.number("VehiclePass", "lateral_position", self.lateral_position, unit="m")
@@ -166,6 +167,7 @@ class Scenario:
     force_method: str = "mode-acceleration"
     metadata: dict = field(default_factory=dict)
     initial_state: State | None = None
+    channels: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.bridge, ModalBridge):
@@ -227,6 +229,29 @@ class Scenario:
                 )
         self._check_forces()
         self._check_speed_profiles()
+        self._check_channels()
+
+    def _check_channels(self) -> None:
+        """``Scenario.channels``: names of channels the run gives, each once, or ``None``."""
+        if self.channels is None:
+            return
+        from .channel_names import all_channels
+
+        chosen = tuple(v.sequence("Scenario", "channels", self.channels))
+        if not chosen:
+            raise ValueError("Scenario.channels is empty: name the channels to compute, or give None for every one")
+        known = all_channels(self)
+        for i, name in enumerate(chosen):
+            if not isinstance(name, str) or name not in known:
+                raise ValueError(
+                    f"Scenario.channels[{i}]: no channel {name!r} in this scenario; its channels: "
+                    f"{sorted(known)[:12]}{' ...' if len(known) > 12 else ''}"
+                )
+        if len(set(chosen)) != len(chosen):
+            raise ValueError(
+                f"Scenario.channels names a channel twice: {sorted(c for c in chosen if chosen.count(c) > 1)}"
+            )
+        object.__setattr__(self, "channels", chosen)
 
     def _check_forces(self) -> None:
         from .forces import FORCE_METHODS, channels_of

@@ -72,7 +72,9 @@ class CompiledEngine(Engine):
         except ImportError as err:  # numba is a dependency of the package; a bare environment may lack it
             raise ImportError(f"the compiled engine needs numba ({err}): pip install numba") from None
 
-        prepared = prepare(scenario, layout="linear", modal_rows=False, reuse=reuse)
+        from .table_kernels import TABLE_KERNELS
+
+        prepared = prepare(scenario, layout="linear", modal_rows=False, reuse=reuse, kernels=TABLE_KERNELS)
         reuse = Reuse(size=0) if reuse is None else reuse  # nothing kept beyond this run
         h, nt = prepared.step_size, prepared.n_steps + 1
         modal = scenario.bridge

@@ -13,7 +13,6 @@ bodies' ``ry`` coordinate (``couple_indices``).
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 
 #: Newmark's factors: the average-acceleration (trapezoidal) rule.
 BETA, GAMMA = 0.25, 0.5
@@ -24,7 +23,13 @@ def vehicle_matrices(vehicles) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     N m s, N m) of ``vehicles`` (``Prepared.vehicles``: the passes' vehicle models, of which
     those without bodies, moving forces, have no coordinates); (0, 0) each without coordinates."""
     blocks = [model.matrices(tyres=False) for model in vehicles if model.bodies]
-    return tuple(sla.block_diag(*[b[i] for b in blocks]) if blocks else np.zeros((0, 0)) for i in range(3))
+    sizes = [len(b[0]) for b in blocks]
+    ends = np.cumsum([0, *sizes])
+    out = tuple(np.zeros((ends[-1], ends[-1])) for _ in range(3))
+    for b, lo, hi in zip(blocks, ends[:-1], ends[1:], strict=True):  # each vehicle's block on the diagonal
+        for whole, block in zip(out, b, strict=True):
+            whole[lo:hi, lo:hi] = block
+    return out
 
 
 def effective_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray, h: float) -> np.ndarray:

@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit
 
 from .newmark import BETA, GAMMA
+
 #: Floating-point licences: sums may be reassociated (so that numba vectorises the dot products)
 #: and a multiply-add fused; no assumption about NaN, infinity or signed zeros. The loop then
 #: takes 0.77 of its time in strict IEEE order on the paper crossing (120 modes), and its modal
@@ -45,6 +46,10 @@ from .newmark import BETA, GAMMA
 FASTMATH = {"reassoc", "contract"}
 #: The numba that compiled the loop (a result's ``versions``).
 NUMBA_VERSION = numba.__version__
+#: The step's parts are inlined into ``integrate`` (numba's own inlining, before LLVM's): no call
+#: per step and wheel hands its tuples of arrays over. The same arithmetic: the histories are
+#: bit-identical to those of the calls.
+INLINE = "always"
 #: Status codes of ``integrate``.
 OK, NO_CONTACT_SET, SINGULAR = 0, 1, 2
 
@@ -107,7 +112,7 @@ def integrate(h, modes, rows, vehicles, lift, max_sets, out):
     return OK, nt - 1, tried
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _rows(rows, n, w, phi, dphi, e):
     """phi, dphi (the wheel's mode-shape row and its x-derivative) and e = phi - mu phi_x at
     time index n; False (rows untouched) when the wheel is off the deck."""
@@ -169,7 +174,7 @@ def _initial(modes, rows, vehicles, lift, out):
         ddy[0, i] = _dot(Minv[i], force)
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _predict(h, n, modes, eff, vehicles, out, pred):
     """Newmark predictors at step n + 1 and the accelerations with zero wheel loads:
     qp, dqp, aq0 = D^-1 r_q; yp, dyp, ay0 = A^-1 (r_y + couples - B^T W)."""
@@ -201,7 +206,7 @@ def _predict(h, n, modes, eff, vehicles, out, pred):
         ay0[i] = _dot(Ainv[i], ry)
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _system(h, n1, eff, modes, rows, vehicles, pred, system, deck, Mm):
     """The wheel-load system of step n1: the rows of the wheels on the deck (their indices in
     ``deck``; E scaled by D^-1), b, and M = G D^-1 E^T + g B A^-1 B^T. Returns how many wheels
@@ -245,7 +250,7 @@ def _system(h, n1, eff, modes, rows, vehicles, pred, system, deck, Mm):
     return n_on
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _contact_loads(b, solve, contact, lift, max_sets, load):
     """The loads solving (I + M) P = b over the wheels in ``contact`` (P = 0 for the others),
     the contact set updated until it is consistent: (status, sets tried)."""
@@ -280,7 +285,7 @@ def _contact_loads(b, solve, contact, lift, max_sets, load):
     return NO_CONTACT_SET, max_sets
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _advance(h, n1, E, on_deck, AinvBt, pred, out):
     """Accelerations from the loads, and the Newmark update of step n1."""
     qp, dqp, aq0, yp, dyp, ay0 = pred
@@ -299,7 +304,7 @@ def _advance(h, n1, E, on_deck, AinvBt, pred, out):
         dy[n1, i] = dyp[i] + GAMMA * h * ddy[n1, i]
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _solve(A, b, n, x):
     """x[:n] = A[:n, :n]^-1 b[:n] by Gaussian elimination with partial pivoting; A and b are
     overwritten. False if A is singular."""
@@ -350,7 +355,7 @@ def _woodbury(modes, y):
             y[j] -= V[j, i] * s
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _dot(a, b):
     s = 0.0
     for j in range(a.shape[0]):

@@ -127,25 +127,33 @@ class Road:
 
     def elevation(self, x, track: str = "left") -> np.ndarray:
         """Road elevation [m] (upward positive) of a wheel track or path at bridge coordinate x [m]."""
-        x = validation.positions("Road.elevation", "x", x)
-        i = self._check(x, track)
-        lo, hi = self.x_range
-        z = self._splines[i](np.clip(x, lo, hi))
-        for b in self.bumps:
-            if b.applies_to(track):
-                z = z + b.evaluate(x)[0]
-        return z
+        return self._evaluate("Road.elevation", x, track, (0,))[0]
 
     def slope(self, x, track: str = "left") -> np.ndarray:
         """Road slope dz/dx [-] of a wheel track or path at x [m]."""
-        x = validation.positions("Road.slope", "x", x)
-        i = self._check(x, track)
-        lo, hi = self.x_range
-        d = self._splines[i](np.clip(x, lo, hi), 1)
+        return self._evaluate("Road.slope", x, track, (1,))[0]
+
+    def surface(self, x, track: str = "left") -> tuple[np.ndarray, np.ndarray]:
+        """(``elevation``, ``slope``) at x [m], the same numbers with x checked once: for the contact
+        tables, which read both at every step of every wheel."""
+        return self._evaluate("Road.surface", x, track, (0, 1))
+
+    def spline(self, x, track: str = "left", owner: str = "Road.spline"):
+        """The path's cubic Hermite spline (``scipy.interpolate.CubicHermiteSpline``, read at x clipped
+        to the grid), once x [m] is checked to lie on the road (``ValueError`` otherwise); no bumps."""
+        return self._splines[self._check(validation.positions(owner, "x", x), track)]
+
+    def _evaluate(self, owner: str, x, track: str, orders) -> list[np.ndarray]:
+        """The spline's derivatives of ``orders`` (0: elevation, 1: slope) at x, bumps added."""
+        x = validation.positions(owner, "x", x)
+        spline, (lo, hi) = self._splines[self._check(x, track)], self.x_range
+        clipped = np.clip(x, lo, hi)
+        out = [spline(clipped, nu) for nu in orders]
         for b in self.bumps:
             if b.applies_to(track):
-                d = d + b.evaluate(x)[1]
-        return d
+                bump = b.evaluate(x)
+                out = [z + bump[nu] for z, nu in zip(out, orders, strict=True)]
+        return out
 
     def lengthening_hint(self) -> str:
         """How to make this road longer, naming the constructor that made it: for the message of

@@ -6,8 +6,9 @@ whatever the modes kept) and the bridge's response in its lower modes. ``fatigue
 the modes up to ``max_frequency_hz``, takes a longer step, may let each vehicle join the
 integration where its approach begins (``TrafficRun.join = "approach"``: ``lead`` before the
 deck, not at the start of its first window, up to ``window + lead`` before) and drops what needs
-the full bandwidth (the vibration-level metrics, the observed accelerations): the fatigue
-channels, the forces they come from and the envelope of the fatigue channels remain.
+the full bandwidth (the vibration-level metrics, the observed accelerations): each window
+computes its fatigue channels alone (``TrafficRun.channels``: no reactions, wheel loads,
+quasi-static companions or other forces), and their statistics and envelope remain.
 
 Two settings by name (``GRADES``, ``graded(run, name)``): ``"fatigue"`` (every mode, 2 ms,
 vehicles joining at their window's start: ``fatigue_grade``'s defaults) and ``"fatigue-fast"``
@@ -63,7 +64,8 @@ def fatigue_grade(
                 f"fatigue_grade: no mode at or below {f:g} Hz (the first is {bridge.frequencies_hz[0]:.3g} Hz)"
             )
         bridge = bridge.truncated(n)
-    changes = {"observe": (), "metrics": (), "envelope": tuple(run.fatigue), "join": join}
+    fatigue = tuple(run.fatigue)
+    changes = {"observe": (), "metrics": (), "envelope": fatigue, "join": join, "channels": fatigue}
     return run.with_(bridge=bridge, step_size=step_size, **changes)
 
 

@@ -1,0 +1,131 @@
+"""The contact tables' two per-point evaluations compiled (numba, cached on disk), for the
+compiled engine: the plate deck's interpolation rows (``bridge_ffrf.deck.DeckInterpolator.rows``)
+and a road path's elevation and slope (``scenarios.road.Road.surface``: its cubic Hermite spline,
+evaluated as ``scipy.interpolate.PPoly`` evaluates it).
+
+Each is the same arithmetic, operation for operation and in the same order, as the numpy and
+scipy code it replaces (no fast-math licences here: no reassociation, no fused multiply-add), so
+the tables are bit-identical (``tests/test_stream_speed.py`` compares them with
+``np.array_equal``); what changes is that a window's tables take one pass over its points
+instead of some forty numpy passes and a spline call per path. ``TABLE_KERNELS`` is what
+``scenarios.crossing.prepare`` takes (``ContactTables(..., kernels=...)``).
+
+The spline: for x clipped to the grid, the interval i with x_i <= x < x_(i+1) (the last one at
+the grid's end), s = x - x_i and, with the interval's coefficients c_0 .. c_3 (highest power
+first), z = c_3 + c_2 s + c_1 s^2 + c_0 s^3 and dz/dx = c_2 + 2 c_1 s + 3 c_0 s^2, summed in
+that order with the powers formed as s, s*s, (s*s)*s (scipy's ``evaluate_poly1``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from bridge_ffrf.deck import DeckRows
+
+
+@njit(cache=True)
+def _plate_rows(xs, ys, grid, x, y, nodes, w, dw):
+    """The plate deck's bilinear rows at (x, y) (``DeckInterpolator.rows``, kind ``"plate"``)."""
+    nx, ny = xs.shape[0], ys.shape[0]
+    for p in range(x.shape[0]):
+        i = min(max(np.searchsorted(xs, x[p], side="right") - 1, 0), nx - 2)
+        j = min(max(np.searchsorted(ys, y[p], side="right") - 1, 0), ny - 2)
+        hx = xs[i + 1] - xs[i]
+        s = (x[p] - xs[i]) / hx
+        t = (y[p] - ys[j]) / (ys[j + 1] - ys[j])
+        u, v = 1 - s, 1 - t
+        nodes[p, 0], nodes[p, 1], nodes[p, 2], nodes[p, 3] = (
+            grid[i, j],
+            grid[i + 1, j],
+            grid[i + 1, j + 1],
+            grid[i, j + 1],
+        )
+        if xs[0] <= x[p] <= xs[nx - 1]:
+            w[p, 0], w[p, 1], w[p, 2], w[p, 3] = u * v, s * v, s * t, u * t
+            dw[p, 0], dw[p, 1], dw[p, 2], dw[p, 3] = (-v) / hx, v / hx, t / hx, (-t) / hx
+
+
+@njit(cache=True)
+def _surface(knots, c, x, z, dz):
+    """Elevation and slope of a spline (``knots``, coefficients ``c`` (4, n - 1)) at x (n_t, k),
+    clipped; each column's interval found from the one before (a wheel moves on steadily)."""
+    lo, hi, n = knots[0], knots[knots.shape[0] - 1], knots.shape[0]
+    for col in range(x.shape[1]):
+        i = -1
+        for p in range(x.shape[0]):
+            xc = min(max(x[p, col], lo), hi)
+            if i < 0:
+                i = min(np.searchsorted(knots, xc, side="right") - 1, n - 2)
+            while i < n - 2 and xc >= knots[i + 1]:  # the interval with knots[i] <= xc < knots[i + 1]
+                i += 1
+            while i > 0 and xc < knots[i]:
+                i -= 1
+            s = xc - knots[i]
+            s2 = s * s
+            z[p, col] = ((c[3, i] * 1.0) * 1.0 + (c[2, i] * s) * 1.0 + (c[1, i] * s2) * 1.0) + (
+                c[0, i] * (s2 * s)
+            ) * 1.0
+            dz[p, col] = ((c[2, i] * 1.0) * 1.0 + (c[1, i] * s) * 2.0) + (c[0, i] * s2) * 3.0
+
+
+@njit(cache=True)
+def _wheel_columns(cols, weights, influence, out):
+    """out[p] = sum over the point's entries of weight * influence[col], from zero and in the order
+    of their columns, the entries of zero weight left out (the sparse product's sums); False
+    (``out`` unfinished) where a point has two entries on one column."""
+    k = cols.shape[1]
+    order = np.empty(k, np.int64)
+    for p in range(cols.shape[0]):
+        m = 0
+        for e in range(k):  # insertion sort of the used entries by column
+            if weights[p, e] != 0.0:
+                a = m
+                while a > 0 and cols[p, order[a - 1]] >= cols[p, e]:
+                    if cols[p, order[a - 1]] == cols[p, e]:
+                        return False
+                    order[a] = order[a - 1]
+                    a -= 1
+                order[a] = e
+                m += 1
+        for a in range(m):
+            w, row = weights[p, order[a]], cols[p, order[a]]
+            for j in range(influence.shape[1]):
+                out[p, j] += w * influence[row, j]
+    return True
+
+
+class TableKernels:
+    """``deck_rows(deck, x, y)`` and ``road_surface(road, x, track)``: compiled where the deck is a
+    plate and the road has no bumps, the library's own code otherwise (the same numbers); and
+    ``wheel_columns``, the force channels' sparse product at the wheels."""
+
+    def deck_rows(self, deck, x: np.ndarray, y: np.ndarray) -> DeckRows:
+        if deck.kind != "plate":
+            return deck.rows(x, y)
+        x, y = np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(np.broadcast_to(y, x.shape), dtype=float)
+        n = len(x)
+        nodes, w, dw = np.zeros((n, 4), np.int64), np.zeros((n, 4)), np.zeros((n, 4))
+        _plate_rows(deck.xs, deck.ys, np.ascontiguousarray(deck.grid, dtype=np.int64), x, y, nodes, w, dw)
+        return DeckRows(nodes, np.full((n, 4), 2, np.int64), w, dw)
+
+    def road_surface(self, road, x: np.ndarray, track: str) -> tuple[np.ndarray, np.ndarray]:
+        if road.bumps:
+            return road.surface(x, track)
+        spline = road.spline(x, track)  # checks x and the track as Road.surface does
+        points = np.ascontiguousarray(np.asarray(x, dtype=float).reshape(len(x), -1))
+        z, dz = np.empty_like(points), np.empty_like(points)
+        _surface(spline.x, np.ascontiguousarray(spline.c, dtype=float), points, z, dz)
+        return z.reshape(np.shape(x)), dz.reshape(np.shape(x))
+
+    def wheel_columns(self, cols: np.ndarray, weights: np.ndarray, influence: np.ndarray) -> np.ndarray:
+        """The sparse product ``W @ influence`` of the rows' weights on their load DOFs ``cols``
+        (``scenarios.crossing.forces``), point by point (n_points, n_columns); None where a point
+        has two entries on one DOF (none on a plate or beam deck: the sparse product then)."""
+        cols, weights = np.ascontiguousarray(cols, dtype=np.int64), np.ascontiguousarray(weights, dtype=float)
+        out = np.zeros((len(cols), influence.shape[1]))
+        return out if _wheel_columns(cols, weights, np.ascontiguousarray(influence, dtype=float), out) else None
+
+
+#: The kernels the compiled engine hands to ``prepare``.
+TABLE_KERNELS = TableKernels()
