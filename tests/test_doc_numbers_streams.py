@@ -32,6 +32,8 @@ def _bench_year() -> dict[str, float]:
                  f"{g} year_h": rf"{g}: .*a year on 2 cores at that rate: (\d+) h",
                  f"{g} worst": rf"\n{g}: largest range .*largest ([-\d.]+), mean",
                  f"{g} mean": rf"\n{g}: largest range .*mean ([-+\d.]+);"}  # fmt: skip
+    parts = ("compiled loop", "prepare", "make_result", "reductions", "hand-over")
+    pick |= {f"share {part}": rf"time goes: .*{part}[^%]*? (\d+) %" for part in parts}
     return {k: float(re.search(rx, text).group(1)) for k, rx in pick.items()}
 
 
@@ -61,6 +63,12 @@ def _year_accuracy() -> tuple:
         f"{100 * b['fatigue-fast mean']:.2f}",
         f"{100 * b['fatigue worst']:.1f}",
     )
+
+
+def _year_shares() -> tuple:
+    b = _bench_year()
+    return tuple(f"{b[f'share {part}']:.0f}" for part in ("compiled loop", "prepare", "make_result", "reductions",
+                                                           "hand-over"))  # fmt: skip
 
 
 def _year_road() -> tuple:
@@ -159,6 +167,13 @@ QUOTES = [
         "wall second per core of a year in 8 hours are not reached (a factor {} short). Its wall time is {} of the "
         "full stream's in that run (ratio {}; the wall ratio on the loaded machine is below the CPU ratio of {})",
         _year_speed,
+    ),
+    Quote(
+        "docs/traffic-streams.md",
+        "than the compiled loop): the compiled loop {} %, the contact tables (`prepare`) {} %, the channels "
+        "(`make_result`) {} %, the reductions {} %, the rest (each window's scenario and passes, the vehicles' "
+        "arrays, the hand-over) {} %",
+        _year_shares,
     ),
     Quote(
         "docs/traffic-streams.md",
