@@ -234,7 +234,7 @@ def test_calibration_trucks_without_axles_or_with_mismatched_spacings_are_refuse
 def beam_site():
     from scenarios.bwim.study import BwimSettings, calibrate, site_road, study_site
 
-    settings = BwimSettings(bridges=("beam",), noise=0.0)
+    settings = BwimSettings(bridges=("beam",), noise=0.0, sections="midspan")  # one section: test_bwim_sections
     site, lanes = study_site("beam", settings)
     road = site_road(site, "smooth", 0)
     with warnings.catch_warnings():
@@ -288,20 +288,19 @@ def committed() -> dict:
 
 
 def test_the_committed_study_meets_the_crawl_targets():
-    """Every gross weight within 0.5 % (both bridges) and every axle within 2 % on the beam; an
-    axle of the paper bridge's tridems that misses 2 % has a Cramer-Rao floor (1 sigma of the
-    gauges' noise alone on the unregularised estimate) above 2 %: no unbiased weighing of that
-    record can promise the target (docs/bwim.md says so)."""
-    assert committed()["targets"]["crawl_smooth_max_gvw_error"] < 0.005
+    """Weighed from every section (the study's default, docs/bwim.md): every gross weight within
+    0.5 % and every axle within 2 % on both bridges; the 3-sigma floors counted (an error inside
+    2 % with a floor near it is luck: docs/bwim.md says how many)."""
+    data = committed()
+    assert data["settings"]["sections"] == "quarter-points"
+    assert data["targets"]["crawl_smooth_max_gvw_error"] < 0.005
     for r in committed_rows():
         if r["road"] == "smooth" and float(r["speed [m/s]"]) <= 2.0:
             for k in range(1, 6):
                 t, e = float(r[f"axle{k} true [kN]"] or "nan"), float(r[f"axle{k} estimated [kN]"] or "nan")
-                floor = float(r[f"axle{k} floor [kN]"] or "nan")
-                if r["bridge"] == "beam":
-                    assert not abs(e - t) > 0.02 * t, (r["truck"], k)
-                elif abs(e - t) > 0.02 * t:
-                    assert floor > 0.02 * t, (r["truck"], k, e, t, floor)
+                assert not abs(e - t) > 0.02 * t, (r["bridge"], r["truck"], k)
+    for per in data["targets"]["sections"].values():  # the same records: several sections, a lower floor
+        assert per["several"]["max_floor"] < per["midspan"]["max_floor"]
 
 
 def committed_rows() -> list[dict]:
@@ -335,8 +334,19 @@ def quoted_sentences() -> list[str]:
     f1 = np.pi / (2 * BEAM["span"] ** 2) * np.sqrt(BEAM["EI"] / BEAM["mass_per_length"])  # simply supported
     from scenarios.bwim.report import crawl_sentence
 
+    one = aims["sections"]["paper"]["midspan"]
+    paper = aims["crawl_smooth_by_bridge"]["paper"]
+    factor = 3 * paper["max_floor"] / 0.02  # the 3-sigma floor over the target: sigma / sqrt(n) scales it
+    noise = data["settings"]["noise"]
     return [
         *(f"{b}, crawl axles: {crawl_sentence(c)}" for b, c in aims["crawl_smooth_by_bridge"].items()),
+        f"paper, midspan alone: largest axle error {100 * one['max_axle_error']:.2f} %, {one['axles_over_target']} "
+        f"of {one['axles']} axles over 2 %, {one['axles_with_floor_over_target']} with a 1-sigma floor over 2 % (the "
+        f"largest {100 * one['max_floor']:.2f} %)",
+        f"for {paper['axles_with_3sigma_floor_over_target']} of its {paper['axles']} axles a 2 % error",
+        f"gauge noise of {1e6 * noise / factor:.3f} µε instead of {1e6 * noise:g} µε, or {factor**2:.1f} times the "
+        f"samples over the passage (a crawl at {data['settings']['crawl'] / factor**2:.2f} m/s instead of "
+        f"{data['settings']['crawl']:g} m/s",
         f"first bending {f1:.2f} Hz",
         f"largest gross-weight error {100 * aims['crawl_smooth_max_gvw_error']:.3f} %, largest axle error "
         f"{100 * aims['crawl_smooth_max_axle_error']:.2f} %",

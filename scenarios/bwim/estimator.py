@@ -16,6 +16,12 @@ Gauss-Markov theorem; e.g. Kay 1993, *Fundamentals of Statistical Signal Process
 Theory*, Prentice Hall, ch. 4, the linear model). A target tighter than this floor cannot be met
 by any weighing of that record; ``noise_std`` gives it per axle, so that a report can say which
 axles the gauges resolve. Loads held at zero by the bound have no scatter (reported 0).
+
+**Several weighing sections.** Gauges at several sections with independent noise give
+independent blocks of equations ``b_s = M_s A``; their Fisher informations add,
+``F = sum_s M_s^T M_s / sigma_s^2``, and the floor of the stacked problem is ``sqrt(diag F^-1)``
+(``stacked_floor``; for one load, ``1 / floor^2`` adds over the sections). ``moses.weigh``
+stacks the sections' rows, weighted to equal noise, so that its ``noise_std`` is this floor.
 """
 
 from __future__ import annotations
@@ -68,3 +74,22 @@ def noise_std(
     K = np.linalg.solve(G, Mf.T)
     std[free] = row_noise * np.sqrt(np.sum(K**2, axis=1))
     return std
+
+
+def stacked_floor(blocks, row_noises) -> np.ndarray:
+    """[N] the Cramer-Rao floor of loads weighed from independent blocks of equations.
+
+    Parameters
+    ----------
+    blocks : sequence of (n_rows_s, n_axles) arrays
+        Moses' matrix of each weighing section [1/N].
+    row_noises : sequence of float
+        [-] standard deviation of the white noise of one row of each block.
+
+    Returns
+    -------
+    (n_axles,) array
+        ``sqrt(diag F^-1)``, ``F = sum_s M_s^T M_s / sigma_s^2`` (module docstring).
+    """
+    F = sum(M.T @ M / sigma**2 for M, sigma in zip(blocks, row_noises, strict=True))
+    return np.sqrt(np.diag(np.linalg.inv(F)))

@@ -24,7 +24,7 @@ import numpy as np
 
 from bridge_ffrf import validation as v
 
-from .record import AxleDetection, StrainRecord
+from .record import AxleDetection, StrainRecord, section_groups, section_labels, selected_columns
 
 #: [m] A calibration truck's axle spacings and the detected ones may differ by this much (the
 #: detectors' timing at road speed: 2 ms at 25 m/s is 5 cm, and tyre contact patches are some
@@ -50,6 +50,9 @@ class InfluenceLine:
         The lane whose wheel paths the line is for.
     source : str
         ``"calibrated"`` or ``"model"`` (free text).
+    sections : tuple of str, optional
+        The weighing section of each column, as the record's (``StrainRecord.sections``); None:
+        one section.
     """
 
     x: np.ndarray
@@ -57,6 +60,7 @@ class InfluenceLine:
     girders: tuple[str, ...]
     lane: str | None = None
     source: str = "calibrated"
+    sections: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         x = v.array("InfluenceLine", "x", self.x, shape=(None,))
@@ -72,6 +76,7 @@ class InfluenceLine:
             a.setflags(write=False)
             object.__setattr__(self, name, a)
         object.__setattr__(self, "girders", girders)
+        object.__setattr__(self, "sections", section_labels("InfluenceLine", self.sections, girders))
 
     @property
     def x_range(self) -> tuple[float, float]:
@@ -86,9 +91,21 @@ class InfluenceLine:
         return out
 
     def total(self) -> InfluenceLine:
-        """The line of the girders' sum (one column named ``"+".join(girders)``)."""
-        return InfluenceLine(self.x, self.ordinates.sum(axis=1, keepdims=True), ("+".join(self.girders),),
-                             self.lane, self.source)  # fmt: skip
+        """The line of the girders' sum (one column named ``"+".join(girders)``); with sections,
+        one such column per section (``record.section_groups`` order)."""
+        if self.sections is None:
+            return InfluenceLine(self.x, self.ordinates.sum(axis=1, keepdims=True), ("+".join(self.girders),),
+                                 self.lane, self.source)  # fmt: skip
+        groups = section_groups(self.sections, len(self.girders))
+        sums = np.column_stack([self.ordinates[:, cols].sum(axis=1) for _, cols in groups])
+        names = tuple("+".join(self.girders[c] for c in cols) for _, cols in groups)
+        return InfluenceLine(self.x, sums, names, self.lane, self.source, tuple(s for s, _ in groups))
+
+    def select(self, sections) -> InfluenceLine:
+        """The line of the columns at ``sections`` (labels of ``self.sections``) only."""
+        cols = selected_columns("InfluenceLine", self.sections, self.girders, sections)
+        return InfluenceLine(self.x, self.ordinates[:, cols], tuple(self.girders[c] for c in cols), self.lane,
+                             self.source, tuple(self.sections[c] for c in cols))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -205,14 +222,14 @@ def calibrate_influence_line(
         girders' sum counting the residual's effective samples (``regularise``): the calibration
         truck's own axle loads change along a rough road, which an unpenalised line takes up as
         wiggles that then split axle groups wrongly (docs/bwim.md). An exact record is not smoothed.
+        With several weighing sections (``StrainRecord.sections``) each section's columns are
+        smoothed on their own, lam by GCV on that section's girder sum.
 
     Returns
     -------
     InfluenceLine
         ``source="calibrated"``.
     """
-    from .regularise import EXACT_FIT, effective_samples
-
     grid = v.array("calibrate_influence_line", "grid", grid, shape=(None,))
     if len(grid) < 3 or np.any(np.diff(grid) <= 0):
         raise ValueError("calibrate_influence_line.grid must hold at least 3 increasing positions [m]")
@@ -220,14 +237,18 @@ def calibrate_influence_line(
     if not passes:
         raise ValueError("calibrate_influence_line: give at least one pass (StrainRecord, AxleDetection)")
     loads = np.asarray(truck.axle_loads)
-    matrices, girders = [], None
+    matrices, girders, sections = [], None, None
     for k, item in enumerate(passes):
         record, detection = item
         if not isinstance(record, StrainRecord) or not isinstance(detection, AxleDetection):
             raise TypeError(f"calibration pass {k} must be (StrainRecord, AxleDetection)")
-        girders = girders or record.girders
-        if record.girders != girders:
-            raise ValueError(f"calibration pass {k}: girders {record.girders} differ from the first pass's {girders}")
+        if girders is None:
+            girders, sections = record.girders, record.sections
+        if record.girders != girders or record.sections != sections:
+            raise ValueError(
+                f"calibration pass {k}: girders {record.girders} at sections {record.sections} differ from the "
+                f"first pass's {girders} at {sections}"
+            )
         _check_pass(truck, detection, k)
         matrices.append((_pass_matrix(grid, loads, record, detection), record.strains))
     normal = sum(np.asarray((A.T @ A).todense()) for A, _ in matrices)
@@ -239,15 +260,27 @@ def calibrate_influence_line(
             f"not resolved by the passes (condition number {cond:.3g}): give a coarser grid, passes that cover it, "
             "or more passes"
         )
+    ordinates = np.empty(rhs.shape)
+    for _, cols in section_groups(sections, len(girders)):
+        c = slice(None) if sections is None else cols  # one section: every column as it is
+        ordinates[:, c] = _section_ordinates(grid, normal, rhs[:, c], [(A, b[:, c]) for A, b in matrices], smoothing)
+    return InfluenceLine(grid, ordinates, girders, lane, "calibrated", sections)
+
+
+def _section_ordinates(grid, normal, rhs, matrices, smoothing: bool) -> np.ndarray:
+    """(m, n_columns) the ordinates of one weighing section's columns: least squares, and the
+    curvature penalty's lam by GCV on the section's girder sum (``calibrate_influence_line``)."""
+    from .regularise import EXACT_FIT, effective_samples
+
     plain = np.linalg.solve(normal, rhs)
     residuals = [A @ plain.sum(axis=1) - b.sum(axis=1) for A, b in matrices]
     bb = sum(float(b.sum(axis=1) @ b.sum(axis=1)) for _, b in matrices)
     exact = np.sqrt(sum(float(r @ r) for r in residuals)) <= EXACT_FIT * np.sqrt(bb)
     if not smoothing or exact:
-        return InfluenceLine(grid, plain, girders, lane, "calibrated")
+        return plain
     D = second_difference(grid)
     lam = smoothing_parameter(normal, rhs.sum(axis=1), bb, D, sum(effective_samples(r) for r in residuals))
-    return InfluenceLine(grid, np.linalg.solve(normal + lam**2 * (D.T @ D), rhs), girders, lane, "calibrated")
+    return np.linalg.solve(normal + lam**2 * (D.T @ D), rhs)
 
 
 def model_influence_line(

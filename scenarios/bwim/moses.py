@@ -6,6 +6,10 @@ the record is modelled as ``strain(t_k) = sum_i A_i I(x_i(t_k))``, i.e. ``b = M 
 ``M[k, i] = I(x_i(t_k))``, and the axle loads A minimise ``||M A - b||``. ``fit="sum"`` uses the
 girders' summed strain and line (the classical form); ``fit="each"`` stacks every girder's
 equations (the girder distribution then also tells the lane and separates trucks side by side).
+A record at several weighing sections (``StrainRecord.sections``, each section with its own
+calibrated line) is one least-squares problem: ``fit="sum"`` stacks one block of rows per
+section (its girders' sum; rows weighted to equal noise, ``section_weights``), ``fit="each"``
+every gauge; the Cramer-Rao floor is then the stacked problem's (``estimator.stacked_floor``).
 
 Axles closer than ``GROUP_SPACING`` form a group; with a group, ``regularisation="auto"`` solves
 the Tikhonov variant of ``regularise`` (differences within groups penalised, the parameter by
@@ -28,7 +32,7 @@ from bridge_ffrf import validation as v
 
 from .estimator import noise_std, nonnegative
 from .influence import InfluenceLine
-from .record import AxleDetection, StrainRecord
+from .record import AxleDetection, StrainRecord, section_groups
 from .regularise import PARAMETER_RULES, group_difference, regularised
 
 #: [m] Axles closer than this form a group (tandem, tridem): ours, above the 1.8 m of the widest
@@ -127,17 +131,31 @@ def passage_window(record: StrainRecord, detections, x_range: tuple[float, float
     return slice(k0, k1)
 
 
+def section_weights(record: StrainRecord) -> np.ndarray:
+    """(n_sections,) the weight of each section's rows in ``fit="sum"``: sqrt(n_least / n_s) for a
+    section of n_s gauges, so that every row's noise is that of a sum of n_least gauges (the
+    gauges' white noise independent and equal: weighted least squares, the best linear unbiased
+    estimate; 1 for every section of equally many gauges)."""
+    sizes = np.array([len(cols) for _, cols in section_groups(record.sections, len(record.girders))], float)
+    return np.sqrt(sizes.min() / sizes)
+
+
 def design(record: StrainRecord, detections, lines, fit: str, window: slice) -> tuple[np.ndarray, np.ndarray]:
-    """Moses' matrix M (rows: samples, or samples x girders for ``fit="each"``; columns: every
-    axle of every detection in turn) and the record b."""
+    """Moses' matrix M (rows: samples, samples x sections for ``fit="sum"`` with several
+    weighing sections, weighted by ``section_weights``, or samples x gauges for ``fit="each"``;
+    columns: every axle of every detection in turn) and the record b."""
     t = record.time[window]
     blocks = []
     for d, line in zip(detections, lines, strict=True):
         il = line.total() if fit == "sum" else line
-        blocks.append(il(d.positions(t)))  # (n_t, n_axles, n_g)
-    M = np.concatenate(blocks, axis=1)  # (n_t, n_all, n_g)
-    if fit == "sum":
+        blocks.append(il(d.positions(t)))  # (n_t, n_axles, n_g or n_sections)
+    M = np.concatenate(blocks, axis=1)  # (n_t, n_all, n_g or n_sections)
+    if fit == "sum" and record.sections is None:
         return M[:, :, 0], record.total[window]
+    if fit == "sum":  # one block of rows per section, stacked
+        w = section_weights(record)
+        b = np.concatenate([ws * total[window] for ws, total in zip(w, record.section_totals(), strict=True)])
+        return (M * w).transpose(2, 0, 1).reshape(-1, M.shape[1]), b
     return M.transpose(2, 0, 1).reshape(-1, M.shape[1]), record.strains[window].T.ravel()
 
 
@@ -147,11 +165,17 @@ def _check_lines(record: StrainRecord, lines) -> None:
             raise TypeError(f"influence lines must be InfluenceLine, got {type(line).__name__}")
         if line.girders != record.girders:
             raise ValueError(f"the influence line is for girders {line.girders}, the record has {record.girders}")
+        if line.sections != record.sections:
+            raise ValueError(
+                f"the influence line is for sections {line.sections}, the record has {record.sections}: give the "
+                "line calibrated from records with the same gauges"
+            )
 
 
-def solve(M, b, groups_per_vehicle, regularisation: str, rule: str, bounded: bool = True) -> tuple:
+def solve(M, b, groups_per_vehicle, regularisation: str, rule: str, bounded: bool = True, blocks: int = 1) -> tuple:
     """(loads, lam, condition number, L, free) of one event's system: L the penalty operator (None
-    without), ``free`` the loads not held at zero by the non-negative bound (``bounded``)."""
+    without), ``free`` the loads not held at zero by the non-negative bound (``bounded``);
+    ``blocks`` the row blocks of one time (weighing sections, ``regularise.regularised``)."""
     n = M.shape[1]
     cond = float(np.linalg.cond(M))
     offsets = np.cumsum([0] + [sum(len(g) for g in gs) for gs in groups_per_vehicle])
@@ -160,7 +184,7 @@ def solve(M, b, groups_per_vehicle, regularisation: str, rule: str, bounded: boo
     L, lam = None, 0.0
     if has_group and regularisation in ("tikhonov", "auto"):
         L = group_difference(groups, n)
-        A, lam = regularised(M, b, L, rule)
+        A, lam = regularised(M, b, L, rule, blocks)
     else:
         A = np.linalg.lstsq(M, b, rcond=None)[0]
     free = np.ones(n, bool)
@@ -168,6 +192,11 @@ def solve(M, b, groups_per_vehicle, regularisation: str, rule: str, bounded: boo
         A = nonnegative(M, b, L, lam)
         free = A > 0.0
     return A, lam, cond, L, free
+
+
+def least_gauges(record: StrainRecord) -> int:
+    """The fewest gauges of a weighing section of ``record`` (every gauge: one section)."""
+    return min(len(cols) for _, cols in section_groups(record.sections, len(record.girders)))
 
 
 def _residual(M, b, A) -> float:
@@ -249,13 +278,16 @@ def weigh(
     lanes = best_lanes(record, detections, lines, window)
     fit = "each" if many else fit
     M, b = design(record, detections, [lines[c] for c in lanes], fit, window)
-    A, lam, cond, L, free = solve(M, b, groups, regularisation, rule, nonnegative)
+    blocks = 1  # one section: rows counted as one record (the per-girder rows too, as before sections)
+    if record.sections is not None:
+        blocks = len(section_groups(record.sections, len(record.girders))) if fit == "sum" else len(record.girders)
+    A, lam, cond, L, free = solve(M, b, groups, regularisation, rule, nonnegative, blocks)
     residual = _residual(M, b, A)
     flags = (("multiple-presence", "joint") if many else ()) + (("regularised",) if lam > 0 else ())
     flags += ("non-negative",) if not free.all() else ()  # a bounded optimum has a load at zero
     noise = floor = None
-    if gauge_noise is not None:  # one row of b: the girders' sum (sigma sqrt(n)) or one gauge
-        row = gauge_noise * (np.sqrt(len(record.girders)) if fit == "sum" else 1.0)
+    if gauge_noise is not None:  # one row of b: a (weighted) girders' sum (sigma sqrt(n)) or one gauge
+        row = gauge_noise * (np.sqrt(least_gauges(record)) if fit == "sum" else 1.0)
         noise, floor = noise_std(M, row, L, lam, free), noise_std(M, row, free=free)
     out, start = [], 0
     for d, g, lane in zip(detections, groups, lanes, strict=True):

@@ -75,13 +75,18 @@ def plot_axle_errors(rows, settings, bridge: str, ax=None):
 
 def plot_influence_lines(calibrated, model, ax=None, title: str = ""):
     """The calibrated influence line of each girder [µε per 100 kN] against position [m], with
-    the FE model's dashed."""
+    the FE model's dashed; with several weighing sections, each section's girder sum."""
     ax = _axes(ax)
-    for g, name in enumerate(calibrated.girders):
+    several = calibrated.sections is not None
+    if several:
+        calibrated, model = calibrated.total(), model.total()
+    for g, name in enumerate(calibrated.sections if several else calibrated.girders):
         ax.plot(calibrated.x, 1e6 * 1e5 * calibrated.ordinates[:, g], lw=1.2, label=f"{name}, calibrated")
-        ax.plot(model.x, 1e6 * 1e5 * model.ordinates[:, g], "k--", lw=0.8, label=f"{name}, FE model")
+        label = ("FE model" if g == 0 else None) if several else f"{name}, FE model"
+        ax.plot(model.x, 1e6 * 1e5 * model.ordinates[:, g], "k--", lw=0.8, label=label)
     ax.set_xlabel("axle position x [m]")
-    ax.set_ylabel("strain per 100 kN axle [µε]")
-    ax.set_title(f"influence lines of the weighing section, {title} bridge, lane {calibrated.lane or '-'}")
-    ax.legend(fontsize=8)
+    ax.set_ylabel("strain per 100 kN axle [µε]" + (", girders' sum" if several else ""))
+    where = "sections" if several else "section"
+    ax.set_title(f"influence lines of the weighing {where}, {title} bridge, lane {calibrated.lane or '-'}")
+    ax.legend(fontsize=7 if several else 8, ncol=2 if several else 1)
     return ax

@@ -1,13 +1,14 @@
 """What a bridge weigh-in-motion system measures: the strain record at the weighing section and
 the axle detections.
 
-``StrainRecord``: the bottom-flange strains [-] of the girders at one section (the weighing
-section), sampled uniformly. ``AxleDetection``: the times at which each axle of one vehicle
-passed two axle detectors at known positions x1, x2 [m] (tape switches, or the peaks that a
-free-of-axle-detector system reads from strains near the supports); speed and axle spacings
-follow from them. This package takes the detections as given (the study makes them from the
-simulated axle positions, quantised to the sampling interval, as a detector sampled with the
-record would give them).
+``StrainRecord``: the bottom-flange strains [-] of the girders at the weighing section, sampled
+uniformly; or at several weighing sections, each column labelled with its section
+(``sections``: the weighing then stacks one least-squares block per section, ``moses``).
+``AxleDetection``: the times at which each axle of one vehicle passed two axle detectors at
+known positions x1, x2 [m] (tape switches, or the peaks that a free-of-axle-detector system
+reads from strains near the supports); speed and axle spacings follow from them. This package
+takes the detections as given (the study makes them from the simulated axle positions,
+quantised to the sampling interval, as a detector sampled with the record would give them).
 """
 
 from __future__ import annotations
@@ -40,11 +41,16 @@ class StrainRecord:
         unloaded bridge's reading subtracted.
     girders : tuple of str
         One name per column (``("G1", "G2")``).
+    sections : tuple of str, optional
+        The weighing section of each column (``("span1_q1", "span1_q1", "span1_mid", ...)``):
+        Moses' least squares then sums the girders of each section and stacks the sections
+        (``moses.design``). None (the default): every column is at one section.
     """
 
     time: np.ndarray
     strains: np.ndarray
     girders: tuple[str, ...]
+    sections: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         t = v.array("StrainRecord", "time", self.time, shape=(None,))
@@ -73,6 +79,13 @@ class StrainRecord:
             a.setflags(write=False)
             object.__setattr__(self, name, a)
         object.__setattr__(self, "girders", girders)
+        object.__setattr__(self, "sections", section_labels("StrainRecord", self.sections, girders))
+
+    def select(self, sections) -> StrainRecord:
+        """The record of the columns at ``sections`` (labels of ``self.sections``) only."""
+        cols = selected_columns("StrainRecord", self.sections, self.girders, sections)
+        labels = tuple(self.sections[c] for c in cols)
+        return StrainRecord(self.time, self.strains[:, cols], tuple(self.girders[c] for c in cols), labels)
 
     @property
     def step(self) -> float:
@@ -81,14 +94,54 @@ class StrainRecord:
 
     @property
     def total(self) -> np.ndarray:
-        """(n,) the sum over the girders [-]."""
+        """(n,) the sum over the girders [-] (over every column, whatever its section)."""
         return self.strains.sum(axis=1)
+
+    def section_totals(self) -> list[np.ndarray]:
+        """(n,) the sum over the girders of each section [-], in ``section_groups`` order."""
+        return [self.strains[:, cols].sum(axis=1) for _, cols in section_groups(self.sections, len(self.girders))]
 
     def girder_share(self, window: slice | None = None) -> np.ndarray:
         """(n_girders,) each girder's share of the summed strain's integral over ``window``."""
         e = self.strains[window if window is not None else slice(None)]
         area = e.sum(axis=0)
         return area / area.sum()
+
+
+def section_labels(owner: str, sections, girders: tuple[str, ...]) -> tuple[str, ...] | None:
+    """Validated section labels: None, or one non-empty label per column, each (girder, section)
+    pair once."""
+    if sections is None:
+        return None
+    labels = tuple(v.text(owner, "sections", s) for s in v.sequence(owner, "sections", sections))
+    if len(labels) != len(girders):
+        raise ValueError(
+            f"{owner}.sections must give one section per column ({len(girders)}: {girders}), got {len(labels)} "
+            f"({labels}); or None for one weighing section"
+        )
+    pairs = list(zip(girders, labels, strict=True))
+    if len(set(pairs)) != len(pairs):
+        twice = sorted({p for p in pairs if pairs.count(p) > 1})
+        raise ValueError(f"{owner}: the columns {twice} (girder, section) are given twice; give each gauge once")
+    return labels
+
+
+def section_groups(sections, n_columns: int) -> list[tuple[str | None, list[int]]]:
+    """(section, its column indices) in order of first appearance; one group of every column
+    (section None) for a record at one section."""
+    if sections is None:
+        return [(None, list(range(n_columns)))]
+    return [(s, [k for k, x in enumerate(sections) if x == s]) for s in dict.fromkeys(sections)]
+
+
+def selected_columns(owner: str, sections, girders, wanted) -> list[int]:
+    """Indices of the columns at the sections ``wanted`` (raises naming the valid ones)."""
+    if sections is None:
+        raise ValueError(f"{owner}.select: the columns {girders} are not labelled by section (sections=None)")
+    wanted = tuple(v.sequence(f"{owner}.select", "sections", wanted))
+    for s in wanted:
+        v.choice(f"{owner}.select", "sections", s, dict.fromkeys(sections))
+    return [k for k, s in enumerate(sections) if s in wanted]
 
 
 @dataclass(frozen=True, eq=False)

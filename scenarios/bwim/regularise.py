@@ -72,8 +72,18 @@ def gcv(
     return float(lams[int(np.argmin(g))]), g
 
 
-def effective_samples(r: np.ndarray) -> float:
-    """n_eff = n / (1 + 2 sum_k rho_k), the lags up to the first zero of the autocorrelation rho."""
+def effective_samples(r: np.ndarray, blocks: int = 1) -> float:
+    """n_eff = n / (1 + 2 sum_k rho_k), the lags up to the first zero of the autocorrelation rho.
+
+    With ``blocks`` > 1, ``r`` is that many equal records of one time (the weighing sections'
+    residuals, stacked): n_eff is the time count of their pooled autocorrelation times the
+    effective number of independent records, (sum mu)^2 / sum mu^2 over the eigenvalues mu of
+    their covariance (Bretherton, Widmann, Dymnikov, Wallace & Blade 1999, "The effective number
+    of spatial degrees of freedom of a time-varying field", J. Climate 12(7) 1990-2009): the
+    sections see the same vibration, and records that move together add no independent samples.
+    """
+    if blocks > 1:
+        return _effective_samples_blocks(np.asarray(r, float).reshape(blocks, -1))
     r = np.asarray(r, float) - np.mean(r)
     n = len(r)
     power = float(r @ r)
@@ -86,10 +96,30 @@ def effective_samples(r: np.ndarray) -> float:
     return float(n / max(1.0 + 2.0 * rho[1:k].sum(), 1.0))
 
 
-def gcv_neff(M: np.ndarray, b: np.ndarray, L: np.ndarray, lams: np.ndarray) -> tuple[float, np.ndarray]:
-    """GCV counting the least-squares residual's effective samples (module docstring)."""
+def _effective_samples_blocks(R: np.ndarray) -> float:
+    """``effective_samples`` of the rows of ``R`` (records of one time): pooled in time, times
+    the participation ratio of their covariance's eigenvalues."""
+    R = R - R.mean(axis=1, keepdims=True)
+    n = R.shape[1]
+    power = float(np.sum(R * R))
+    if power == 0.0:
+        return float(R.size)
+    spectrum = np.fft.rfft(R, 2 * n, axis=1)
+    rho = np.fft.irfft(spectrum * np.conj(spectrum), axis=1)[:, :n].sum(axis=0) / power
+    below = np.flatnonzero(rho <= 0)
+    k = int(below[0]) if len(below) else n
+    in_time = n / max(1.0 + 2.0 * rho[1:k].sum(), 1.0)
+    mu = np.linalg.eigvalsh(R @ R.T)
+    return float(in_time * mu.sum() ** 2 / np.sum(mu**2))
+
+
+def gcv_neff(
+    M: np.ndarray, b: np.ndarray, L: np.ndarray, lams: np.ndarray, blocks: int = 1
+) -> tuple[float, np.ndarray]:
+    """GCV counting the least-squares residual's effective samples (module docstring); ``blocks``:
+    the number of equal row blocks of one time (weighing sections; ``effective_samples``)."""
     r = M @ np.linalg.lstsq(M, b, rcond=None)[0] - b
-    return gcv(M, b, L, lams, n=effective_samples(r))
+    return gcv(M, b, L, lams, n=effective_samples(r, blocks))
 
 
 def lcurve(M: np.ndarray, b: np.ndarray, L: np.ndarray, lams: np.ndarray) -> tuple[float, np.ndarray]:
@@ -148,13 +178,16 @@ def group_difference(groups: list[list[int]], n: int) -> np.ndarray:
     return np.array(rows).reshape(-1, n)
 
 
-def regularised(M: np.ndarray, b: np.ndarray, L: np.ndarray, rule: str) -> tuple[np.ndarray, float]:
-    """Loads and the parameter lam chosen by ``rule`` (a key of ``PARAMETER_RULES``)."""
+def regularised(M: np.ndarray, b: np.ndarray, L: np.ndarray, rule: str, blocks: int = 1) -> tuple[np.ndarray, float]:
+    """Loads and the parameter lam chosen by ``rule`` (a key of ``PARAMETER_RULES``); ``blocks``:
+    the number of equal row blocks of one time in M (weighing sections), which ``"gcv-neff"``
+    counts (the other rules treat every row alike)."""
     if rule not in PARAMETER_RULES:
         raise ValueError(f"unknown parameter rule {rule!r}; valid: {', '.join(PARAMETER_RULES)}")
     s_max = float(np.linalg.norm(M, 2))
     plain = np.linalg.lstsq(M, b, rcond=None)[0]
     if np.linalg.norm(M @ plain - b) <= EXACT_FIT * np.linalg.norm(b):
         return plain, 0.0  # an exact record: nothing to regularise against (and no residual to count)
-    lam, _ = PARAMETER_RULES[rule].choose(M, b, L, s_max * LAMBDA_GRID)
+    extra = {"blocks": blocks} if blocks > 1 and rule == "gcv-neff" else {}
+    lam, _ = PARAMETER_RULES[rule].choose(M, b, L, s_max * LAMBDA_GRID, **extra)
     return tikhonov(M, b, L, lam), lam

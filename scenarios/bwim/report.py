@@ -80,20 +80,35 @@ def targets(rows, settings) -> dict:
             noise += list(_loads(r, "noise") / true)
             floor += list(_loads(r, "floor") / true)
         err, noise, floor = np.array(err), np.array(noise), np.array(floor)
-        over = err > CRAWL_AXLE_TARGET
-        by_bridge[bridge] = {
-            "max_axle_error": float(err.max()),
-            "max_error_in_noise_sigmas": float(np.max(err / noise)),
-            "axles_over_target": int(np.sum(over)),
-            "axles_over_target_with_floor_over_target": int(np.sum(over & (floor > CRAWL_AXLE_TARGET))),
-            "min_floor_of_those": float(floor[over].min()) if over.any() else float("nan"),
-            "axles": int(len(err)),
-        }
+        by_bridge[bridge] = {"max_error_in_noise_sigmas": float(np.max(err / noise)), **axle_counts(err, floor)}
     return {
         "crawl_smooth_max_gvw_error": max((abs(r["error [-]"]) for r in crawl), default=float("nan")),
         "crawl_smooth_max_axle_error": max(axle, default=float("nan")),
         "crawl_smooth_n": len(crawl),
         "crawl_smooth_by_bridge": by_bridge,
+    }
+
+
+#: A load's error is within reach of the gauges when its Cramer-Rao floor times this is inside the
+#: target: 3 sigma holds 99.7 % of a normal scatter (an error within 2 % with a 1-sigma floor near
+#: 2 % is luck, not accuracy).
+FLOOR_SIGMAS = 3.0
+
+
+def axle_counts(err: np.ndarray, floor: np.ndarray) -> dict:
+    """Of axles with relative errors ``err`` and floors ``floor`` (1 sigma) [-]: the largest
+    error, how many miss ``CRAWL_AXLE_TARGET``, how many of those have a floor over it, the least
+    floor of those, the largest floor, and how many have ``FLOOR_SIGMAS`` floors over it."""
+    over = err > CRAWL_AXLE_TARGET
+    return {
+        "max_axle_error": float(err.max()),
+        "axles_over_target": int(np.sum(over)),
+        "axles_over_target_with_floor_over_target": int(np.sum(over & (floor > CRAWL_AXLE_TARGET))),
+        "min_floor_of_those": float(floor[over].min()) if over.any() else float("nan"),
+        "max_floor": float(floor.max()),
+        "axles_with_floor_over_target": int(np.sum(floor > CRAWL_AXLE_TARGET)),
+        "axles_with_3sigma_floor_over_target": int(np.sum(FLOOR_SIGMAS * floor > CRAWL_AXLE_TARGET)),
+        "axles": int(len(err)),
     }
 
 
@@ -109,7 +124,51 @@ def crawl_sentence(c: dict) -> str:
             f", {c['axles_over_target_with_floor_over_target']} of them with a Cramer-Rao floor over "
             f"{100 * CRAWL_AXLE_TARGET:g} % (the least, {100 * c['min_floor_of_those']:.2f} %)"
         )
+    text += (
+        f"; {c['axles_with_3sigma_floor_over_target']} of {c['axles']} axles have a 3-sigma Cramer-Rao floor over "
+        f"{100 * CRAWL_AXLE_TARGET:g} % (the largest 1-sigma floor {100 * c['max_floor']:.2f} %)"
+    )
+    if c["axles_with_3sigma_floor_over_target"]:
+        text += (
+            f": for those the gauges do not promise {100 * CRAWL_AXLE_TARGET:g} %; an error inside it is partly luck"
+        )
     return text
+
+
+def section_summary(checks) -> dict:
+    """bridge -> ``"midspan"`` | ``"several"`` -> ``axle_counts`` of the smooth-road crawl passes
+    weighed from span 1's midspan alone and from every weighing section (the same records)."""
+    out: dict = {}
+    for bridge in dict.fromkeys(c["bridge"] for c in checks.get("sections", [])):
+        mine = [c for c in checks["sections"] if c["bridge"] == bridge and c["road"] == "smooth"]
+        true = np.concatenate([c["true"] for c in mine])
+        out[bridge] = {
+            which: axle_counts(np.abs(np.concatenate([c[which] for c in mine]) - true) / true,
+                               np.concatenate([c[f"{which} floor"] for c in mine]) / true)
+            for which in ("midspan", "several")
+        }  # fmt: skip
+    return out
+
+
+def sections_markdown(summary: dict, settings) -> list[str]:
+    """The table of ``section_summary``."""
+    if not summary:
+        return []
+    lines = ["## One weighing section against several", "",
+             f"Smooth-road crawl passes, each record weighed from span 1's midspan alone and from every section of "
+             f"`{settings.sections}` (docs/bwim.md), each with its own calibrated line: the largest axle error, the "
+             f"axles over {100 * CRAWL_AXLE_TARGET:g} %, and the axles whose Cramer-Rao floor (1 sigma, and 3 "
+             f"sigma) is over {100 * CRAWL_AXLE_TARGET:g} %.", "",
+             "| bridge | sections | axles | largest error [%] | over 2 % | largest floor [%] | floor over 2 % | "
+             "3-sigma floor over 2 % |", "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for bridge, per in summary.items():
+        for which, c in per.items():
+            lines.append(
+                f"| {bridge} | {which} | {c['axles']} | {100 * c['max_axle_error']:.2f} | {c['axles_over_target']} | "
+                f"{100 * c['max_floor']:.2f} | {c['axles_with_floor_over_target']} | "
+                f"{c['axles_with_3sigma_floor_over_target']} |"
+            )
+    return [*lines, ""]
 
 
 def csv_text(rows) -> str:
@@ -147,6 +206,7 @@ def markdown(rows, settings, graded: dict, aims: dict, command: str, seconds: fl
             ]
             lines.append(f"| {cond} | " + " | ".join(cells) + " |")
         lines.append("")
+    lines += sections_markdown(aims.get("sections", {}), settings)
     multiple = [r for r in rows if r["event"].startswith("multiple")]
     if multiple:
         lines += ["## Multiple presence", "",
@@ -214,6 +274,8 @@ def write_outputs(rows, lines, settings, out, command: str, seconds: float, chec
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     graded, aims = grades(rows, settings), targets(rows, settings)
+    if checks is not None:
+        aims["sections"] = section_summary(checks)
     paths = [write_text_atomic(out / "bwim.csv", csv_text(rows))]
     record = {"command": command, "grades": graded, "targets": aims, "settings": {
         k: list(x) if isinstance(x, tuple) else x for k, x in vars(settings).items()}}  # fmt: skip

@@ -18,7 +18,7 @@ from bridge_ffrf import validation as v
 from bridge_ffrf.deck import deck_x_range
 
 from ..crossing import Scenario, VehiclePass
-from .record import AxleDetection, StrainRecord, detect_axles
+from .record import AxleDetection, StrainRecord, detect_axles, section_labels
 
 #: [m] The axle detectors, before the A1 joint (x = 0) for traffic towards +x (ours).
 DETECTORS = (-6.0, -2.0)
@@ -57,6 +57,10 @@ class Site:
         (E Young's modulus, W the section modulus of the bottom fibre).
     noise : float
         Gauge noise, standard deviation of white noise [-] (strain) added to each sample.
+    sections : tuple of str, optional
+        The weighing section of each point (``StrainRecord.sections``): several sections are
+        weighed together, one least-squares block each. None (the default): the points are one
+        section.
     """
 
     bridge: object
@@ -65,6 +69,7 @@ class Site:
     quantity: str = "bottom.strain"
     scale: float = 1.0
     noise: float = 0.0
+    sections: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         points = tuple(v.text("Site", "points", p) for p in v.sequence("Site", "points", self.points))
@@ -76,6 +81,7 @@ class Site:
         v.text("Site", "quantity", self.quantity)
         v.positive("Site", "scale", self.scale)
         v.nonnegative("Site", "noise", self.noise)
+        object.__setattr__(self, "sections", section_labels("Site", self.sections, girders))
 
     @property
     def x_range(self) -> tuple[float, float]:
@@ -86,7 +92,7 @@ class Site:
         from .influence import InfluenceLine, model_influence_line
 
         line = model_influence_line(self.bridge, self.points, grid, quantity=self.quantity, lane=lane)
-        return InfluenceLine(line.x, line.ordinates * self.scale, self.girders, lane, "model")
+        return InfluenceLine(line.x, line.ordinates * self.scale, self.girders, lane, "model", self.sections)
 
 
 def measure(site: Site, road, passes, step: float, seed: int = 0) -> tuple[StrainRecord, list[AxleDetection]]:
@@ -103,7 +109,7 @@ def measure(site: Site, road, passes, step: float, seed: int = 0) -> tuple[Strai
     strains = site.scale * np.column_stack([result[f"{p}.{site.quantity}"] for p in site.points])
     if site.noise > 0:
         strains = strains + site.noise * np.random.default_rng(seed).standard_normal(strains.shape)
-    record = StrainRecord(result.time, strains, site.girders)
+    record = StrainRecord(result.time, strains, site.girders, site.sections)
     detections = []
     for p in scenario.passes:
         offsets, _ = axles(p.vehicle)

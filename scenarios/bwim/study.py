@@ -37,6 +37,20 @@ ROADS = ("smooth", "A", "B", "C")
 #: section modulus of the bottom fibre [m^3] (EI / E = 0.076 m^4 over 0.6 m to the fibre).
 BEAM = {"span": 20.0, "EI": 1.6e10, "mass_per_length": 1e4, "width": 8.0, "E": 2.1e11, "W": 0.128}
 TRUCKS = ("two_axle_truck", "tractor_semitrailer", "vbi2d_two_axle", "vbi2d_tractor_semitrailer")
+#: The weighing sections of each bridge, by name: (section, the force point's stem) each.
+#: ``"midspan"``: span 1's midspan alone (the classical single section). ``"quarter-points"``:
+#: the quarter, mid and three-quarter points of every span (docs/bwim.md gives the reasons: the
+#: bottom flange in tension under a truck in the span, each section's line kinked at its own x,
+#: every gauge's noise independent, so that the information of the sections adds).
+SECTION_SETS = {
+    "midspan": {"beam": (("span1_mid", "span1_mid"),), "paper": (("span1_mid", "span1_mid"),)},
+    "quarter-points": {
+        "beam": (("span1_q1", "x=5"), ("span1_mid", "span1_mid"), ("span1_q3", "x=15")),
+        "paper": tuple((f"span{k}_{q}", f"span{k}_{q}") for k in (1, 2) for q in ("q1", "mid", "q3")),
+    },
+}
+#: The section a single-section weighing reads (the study's comparison, ``weigh_single``).
+MIDSPAN = "span1_mid"
 MAX_AXLES = 5
 #: Per axle: the true and estimated load, the estimate's scatter from the gauges' noise and the
 #: record's Cramer-Rao floor (1 sigma each; ``estimator``).
@@ -77,6 +91,9 @@ class BwimSettings:
         Gauge noise [-] (standard deviation, white).
     grid_step : float
         [m] largest ordinate spacing of the calibrated influence lines (``calibration_grid``).
+    sections : str
+        The weighing sections, a key of ``SECTION_SETS``; with more than one, every crawl pass is
+        also weighed from span 1's midspan alone for comparison.
     """
 
     bridges: tuple[str, ...] = BRIDGES
@@ -92,6 +109,7 @@ class BwimSettings:
     crawl: float = 2.0
     noise: float = 0.2e-6
     grid_step: float = 0.25
+    sections: str = "quarter-points"
 
     def __post_init__(self) -> None:
         for name, valid in (("bridges", BRIDGES), ("roads", ROADS), ("trucks", TRUCKS)):
@@ -112,6 +130,7 @@ class BwimSettings:
         for name in ("step_size", "crawl_step", "crawl", "grid_step"):
             v.positive("BwimSettings", name, getattr(self, name))
         v.nonnegative("BwimSettings", "noise", self.noise)
+        v.choice("BwimSettings", "sections", self.sections, SECTION_SETS)
 
     def with_(self, **changes) -> BwimSettings:
         return dataclasses.replace(self, **changes)
@@ -136,13 +155,21 @@ def study_site(bridge: str, settings: BwimSettings) -> tuple[Site, tuple]:
     from ..paper.bridge import paper_bridge
 
     v.choice("study_site", "bridge", bridge, BRIDGES)
+    chosen = SECTION_SETS[settings.sections][bridge]
     if bridge == "beam":
         b = BEAM
         modal = reduce_bridge(beam_bridge([b["span"]], b["EI"], b["mass_per_length"], 20, width=b["width"]), n_modes=4)
-        site = Site(modal, ("span1_mid",), ("B",), "moment", 1.0 / (b["E"] * b["W"]), settings.noise)
+        if len(chosen) == 1:
+            return Site(modal, ("span1_mid",), ("B",), "moment", 1.0 / (b["E"] * b["W"]), settings.noise), (None,)
+        points, names, labels = [p for _, p in chosen], ("B",) * len(chosen), [s for s, _ in chosen]
+        site = Site(modal, points, names, "moment", 1.0 / (b["E"] * b["W"]), settings.noise, labels)
         return site, (None,)
     modal = reduce_bridge(paper_bridge("pin", "WO"), n_modes=30)
-    return Site(modal, noise=settings.noise), ("lane1", "lane2")
+    if len(chosen) == 1:
+        return Site(modal, noise=settings.noise), ("lane1", "lane2")
+    points = [f"{g}@{p}" for _, p in chosen for g in ("G1", "G2")]
+    labels = [s for s, _ in chosen for _ in ("G1", "G2")]
+    return Site(modal, points, ("G1", "G2") * len(chosen), noise=settings.noise, sections=labels), ("lane1", "lane2")
 
 
 def site_road(site: Site, road: str, sample: int) -> Road:
@@ -215,14 +242,27 @@ COMPARED = (("none", "gcv"), ("tikhonov", "gcv"), ("tikhonov", "lcurve"))
 
 def weigh_single(site, road, lines, vehicle, speed, lane, settings, seed, compare: bool = False) -> tuple:
     """(true axle loads [N], Weighing) of one truck crossing alone; with ``compare``, also
-    ``{"none"|"gcv"|"lcurve": Weighing}`` of the other regularisations (``COMPARED``)."""
+    ``{"none"|"gcv"|"lcurve": Weighing}`` of the other regularisations (``COMPARED``) and, for a
+    crawl pass of a site with several weighing sections, ``"midspan"``: the same record weighed
+    from span 1's midspan alone (``MIDSPAN``, its own calibrated line)."""
     record, det = measure(site, road, [vehicle_pass(vehicle, speed, lane)], settings.step(speed), seed=seed)
     w = weigh(record, det, lines, gauge_noise=settings.noise)[0]
     if not compare:
         return axles(vehicle)[1], w
     others = {(rule if reg == "tikhonov" else reg): weigh(record, det, lines, regularisation=reg, rule=rule)[0]
               for reg, rule in COMPARED}  # fmt: skip
+    if site.sections is not None and speed <= settings.crawl:
+        mid = {lane: line.select((MIDSPAN,)) for lane, line in lines.items()}
+        others["midspan"] = weigh(record.select((MIDSPAN,)), det, mid, gauge_noise=settings.noise)[0]
     return axles(vehicle)[1], w, others
+
+
+def section_check(base: dict, name: str, lane, true, several, one) -> dict:
+    """A crawl pass weighed from every section and from the midspan alone: per axle the true load,
+    the estimates and the Cramer-Rao floors (1 sigma) [N]."""
+    return {**base, "truck": name, "lane": lane or "", "true": list(true),
+            "several": list(several.axle_loads), "several floor": list(several.axle_floor),
+            "midspan": list(one.axle_loads), "midspan floor": list(one.axle_floor)}  # fmt: skip
 
 
 def group_axle_errors(true, w) -> list[float]:
@@ -272,13 +312,15 @@ def run_site(bridge, site, lanes, road_name, sample, settings, progress) -> list
     road = site_road(site, road_name, sample)
     lines = calibrate(site, road, lanes, settings, seed)
     base = {"bridge": bridge, "road": road_name, "sample": sample}
-    rows, compared = [], []
+    rows, compared, sections = [], [], []
     for speed in settings.speeds:
         for name in settings.trucks:
             for lane in lanes:
                 true, w, others = weigh_single(site, road, lines, truck(name), speed, lane, settings, seed, True)
                 common = {**base, "truck": name, "speed [m/s]": speed, "lane": lane or "", "event": "single"}
                 rows.append(row(common, true, w, groups_text(w.groups)))
+                if "midspan" in others:
+                    sections.append(section_check(base, name, lane, true, w, others.pop("midspan")))
                 if speed > settings.crawl and any(len(g) > 1 for g in w.groups):
                     others["gcv-neff"] = w
                     compared.append({**base, **{k: group_axle_errors(true, x) for k, x in others.items()}})
@@ -292,7 +334,7 @@ def run_site(bridge, site, lanes, road_name, sample, settings, progress) -> list
     if progress is not None:
         progress(f"{bridge} road {road_name} sample {sample}: {len(rows)} trucks weighed")
     deviation = {lane or "-": line_deviation(site, line) for lane, line in lines.items()}
-    return rows, compared, {**base, "line deviation": deviation}
+    return rows, compared, {**base, "line deviation": deviation}, sections
 
 
 def line_deviation(site: Site, line) -> dict:
@@ -306,18 +348,22 @@ def run_study(settings: BwimSettings, progress=None) -> tuple[list[dict], dict, 
     """Every row (``COLUMNS``); per bridge, the calibrated and model influence lines of the
     smooth road's first lane (for the comparison figure); and the checks: ``"rules"``, the
     group-axle errors of every regularisation (``COMPARED`` and the default) per truck with a
-    group at road speed, and ``"calibration"``, each site's line against the model's."""
+    group at road speed, ``"calibration"``, each site's line against the model's, and
+    ``"sections"``, the crawl passes weighed from every section and from the midspan alone
+    (``section_check``; empty for ``sections="midspan"``)."""
     if not isinstance(settings, BwimSettings):
         raise TypeError(f"run_study: settings must be a BwimSettings, got {type(settings).__name__}")
-    rows, lines, checks = [], {}, {"rules": [], "calibration": []}
+    rows, lines, checks = [], {}, {"rules": [], "calibration": [], "sections": []}
     for bridge in settings.bridges:
         site, lanes = study_site(bridge, settings)
         for road_name in settings.roads:
             for sample in range(1 if road_name == "smooth" else settings.samples):
-                mine, compared, calibration = run_site(bridge, site, lanes, road_name, sample, settings, progress)
+                mine, compared, calibration, sections = run_site(bridge, site, lanes, road_name, sample, settings,
+                                                                 progress)  # fmt: skip
                 rows += mine
                 checks["rules"] += compared
                 checks["calibration"].append(calibration)
+                checks["sections"] += sections
         smooth = calibrate(site, site_road(site, "smooth", 0), lanes[:1], settings, 0)[lanes[0]]
         lines[bridge] = (smooth, site.model_line(smooth.x, lanes[0]))
     return [{c: r.get(c, "") for c in COLUMNS} for r in rows], lines, checks

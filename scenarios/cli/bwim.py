@@ -20,7 +20,7 @@ SHORT = {"roads": ("smooth", "B"), "speeds": (2.0, 20.0), "trucks": ("two_axle_t
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    from ..bwim.study import BRIDGES, ROADS, TRUCKS, BwimSettings
+    from ..bwim.study import BRIDGES, ROADS, SECTION_SETS, TRUCKS, BwimSettings
 
     d = BwimSettings()
     add_out(p, OUTPUT / "bwim")
@@ -47,6 +47,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--noise", type=float, default=d.noise,
         help=f"gauge noise, standard deviation of the strain [-] (default: {d.noise:g}, 0.2 µε)",
     )  # fmt: skip
+    p.add_argument(
+        "--sections", choices=tuple(SECTION_SETS), default=d.sections,
+        help="the weighing sections: span 1's midspan alone, or every span's quarter, mid and three-quarter points "
+        f"weighed together (default: {d.sections})",
+    )  # fmt: skip
     p.add_argument("--no-multiple", action="store_true",
                    help="leave out the multiple-presence events (default: weigh them)")  # fmt: skip
     p.add_argument(
@@ -64,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
         bridges=tuple(args.bridges), roads=tuple(args.roads),
         speeds=tuple(parse_speed(s, "--speeds") for s in args.speeds), trucks=tuple(args.trucks),
         traffic_trucks=args.traffic_trucks, samples=args.samples, calibration_runs=args.calibration_runs,
-        noise=args.noise, multiple=not args.no_multiple,
+        noise=args.noise, multiple=not args.no_multiple, sections=args.sections,
     )  # fmt: skip
     if args.short:
         settings = settings.with_(**SHORT)
