@@ -13,10 +13,23 @@ computed once per session rather than once per worker.
 
 import os
 
-import pytest
+# BLAS on one thread in every test process and in every process a test starts. Two xdist workers
+# already keep the two cores busy: each OpenBLAS (numpy's and scipy's) starting two more threads
+# only makes them wait on each other (it halved the CPU time of the reduction-heavy tests: the
+# commit that added this says how it was measured). The product pins its own
+# workers the same way (scenarios/sweep/executors.py, scenarios/streams/chunks.py);
+# tests/test_blas_threads.py runs the same work with BLAS as a user leaves it and compares.
+BLAS_THREADS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+for _name in BLAS_THREADS:
+    os.environ[_name] = "1"
 
-from bridge_ffrf import beam_bridge, reduce_bridge
-from scenarios.paper import paper_bridge
+import pytest  # noqa: E402
+from threadpoolctl import threadpool_limits  # noqa: E402
+
+from bridge_ffrf import beam_bridge, reduce_bridge  # noqa: E402
+from scenarios.paper import paper_bridge  # noqa: E402
+
+threadpool_limits(limits=1)  # in case numpy was loaded before this file read the variables
 
 
 @pytest.fixture(scope="session")
