@@ -170,6 +170,7 @@ def test_too_short_record_says_the_needed_duration():
         (lambda: DriveBySettings(roads=("D",)), r"DriveBySettings\.roads"),
         (lambda: DriveBySettings(passes=0), r"DriveBySettings\.passes"),
         (lambda: DriveBySettings(sensors=("bus",)), r"DriveBySettings\.sensors"),
+        (lambda: DriveBySettings(tolerance=0.0), r"DriveBySettings\.tolerance must be > 0"),
         (lambda: identify(np.zeros(100), 100.0, [(1.0, 2.0)], method="ssi"), r"identify\.method"),
     ],
 )

@@ -52,14 +52,15 @@ def test_residual_of_two_axles_on_a_rigid_bridge_is_free_of_the_road():
 
 def test_residual_keeps_the_bridge_on_a_rough_road():
     # the study's beam, class A, 10 m/s: the single contact point's peak is the road's, the
-    # residual's is the bridge's (2 %: the issue's median target), and flagged "coarse" (the
-    # 2.5 s record holds six cycles of the mode, too few to vouch for it)
+    # residual's is the bridge's (2 %: the issue's median target) and trusted: its error budget
+    # (the split's bias, about 2 %, and the noise's) is within the accepted 5 %
     modal = reduce_bridge(beam_model("beam"), n_modes=6)
     signals, bridge = two_axle_pass(modal, "A", speed=10.0, noise=SensorNoise(seed=1))
     bands = search_bands(bridge.true_hz)
     (contact, _) = identify_flagged(*signals.signals["contact"][:1], signals.fs, bands, warn=False)
-    (residual, _) = identify_flagged(signals.signals["residual"][0], signals.fs, bands, warn=False)
-    assert residual.flags == ("coarse",) and residual.frequency == pytest.approx(bridge.true_hz[0], rel=0.02)
+    splits = [10.0 / (2 * lk) for lk in bridge.half_waves]
+    (residual, _) = identify_flagged(signals.signals["residual"][0], signals.fs, bands, warn=False, splits=splits)
+    assert residual.trusted and residual.frequency == pytest.approx(bridge.true_hz[0], rel=0.02)
     assert not contact.trusted or abs(contact.frequency / bridge.true_hz[0] - 1) > 0.05
 
 
@@ -126,9 +127,6 @@ def test_flags_and_the_warning():
     assert vehicle.flags == ("vehicle",)  # within 1 / T = 0.1 Hz of the vehicle's frequency
     (road,) = identify_flagged(clean, fs, [(1.5, 2.5)], road=0.8 * clean, warn=False)
     assert road.flags == ("road",)  # the road alone explains 80 % of the peak
-    short = clean[:200]  # 2 s: four cycles, half the resolution 0.25 Hz is 12 % of 2 Hz
-    (coarse,) = identify_flagged(short, fs, [(1.5, 2.5)], warn=False)
-    assert coarse.flags == ("coarse",)
     with pytest.warns(UntrustedIdentification, match=r"mode 1 at 2 Hz \(vehicle\)"):
         warn_untrusted([vehicle])
     with pytest.raises(ValueError, match=r"Identification\.flags: unknown flag 'bad'"):
@@ -183,21 +181,12 @@ def test_user_bridge_file(tmp_path):
         user_bridge(tmp_path / "empty.py")
 
 
-def test_half_wave_lengths_and_the_split_flag():
+def test_half_wave_lengths():
     """A simply supported span's mode k has half-waves L / k; a two-span continuous beam's first
-    mode (antisymmetric) one per span. A frequency whose driving split v / (2 L_k) (Yang, Lin & Yau
-    2004) exceeds 5 % of it is flagged "split", one below is not."""
+    mode (antisymmetric) one per span (the flag itself: tests/test_driveby_flags.py)."""
     from scenarios.driveby.bridges import half_wave_lengths
 
     single = reduce_bridge(beam_bridge([L], BEAM["EI"], BEAM["mass_per_length"], 40, width=8.0), n_modes=3)
     assert half_wave_lengths(single, [0, 1, 2]) == pytest.approx([L, L / 2, L / 3], rel=1e-12)
     two = reduce_bridge(beam_bridge([30.0, 30.0], BEAM["EI"], BEAM["mass_per_length"], 40, width=8.0), n_modes=3)
     assert half_wave_lengths(two, [0]) == pytest.approx([30.0], rel=1e-12)
-    fs, t = 100.0, np.arange(0, 10, 0.01)
-    clean = np.sin(2 * np.pi * 2.0 * t)
-    (fine,) = identify_flagged(clean, fs, [(1.5, 2.5)], splits=[0.09], warn=False)  # 4.5 % of 2 Hz
-    (split,) = identify_flagged(clean, fs, [(1.5, 2.5)], splits=[0.11], warn=False)  # 5.5 %
-    assert fine.trusted and split.flags == ("split",)
-    passes = [clean, np.sin(2 * np.pi * 2.0 * t[:900])]
-    (avg,) = identify_average(passes, fs, [(1.5, 2.8)], splits=[0.11], warn=False)
-    assert "split" in avg.flags

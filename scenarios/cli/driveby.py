@@ -51,6 +51,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    f"(default: {d.noise_psd:.3g}, 25 ug/sqrt(Hz))")  # fmt: skip
     p.add_argument("--resolution", type=float, default=d.resolution,
                    help=f"frequency resolution every record must allow [Hz] (default: {d.resolution:g})")  # fmt: skip
+    p.add_argument("--tolerance", type=float, default=d.tolerance,
+                   help="the error you accept, a share of the frequency: results whose error budget or passes' "
+                   f"disagreement exceed it are flagged (default: {d.tolerance:g})")  # fmt: skip
     p.add_argument("--short", action="store_true",
                    help="a quick grid: the beam and the paper bridge (or only --bridge-file, --bridges given none), "
                    "smooth and A roads, 2 and 10 m/s, two passes, two-axle car, no traffic, no damage study "
@@ -60,7 +63,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 #: The option that gives each field of ``DriveBySettings`` (its errors name the option).
 OPTIONS = {"bridges": "--bridges", "bridge_files": "--bridge-file", "speeds": "--speeds", "roads": "--roads",
            "samples": "--samples", "passes": "--passes", "traffic": "--no-traffic", "sensors": "--sensors",
-           "step_size": "--step", "noise_psd": "--noise-psd", "resolution": "--resolution"}  # fmt: skip
+           "step_size": "--step", "noise_psd": "--noise-psd", "resolution": "--resolution",
+           "tolerance": "--tolerance"}  # fmt: skip
 
 
 def settings_of(args: argparse.Namespace):
@@ -73,6 +77,7 @@ def settings_of(args: argparse.Namespace):
             speeds=tuple(parse_speed(x, "--speeds") for x in args.speeds), roads=tuple(args.roads),
             samples=args.samples, passes=args.passes, traffic=(False,) if args.no_traffic else (False, True),
             sensors=tuple(args.sensors), step_size=args.step, noise_psd=args.noise_psd, resolution=args.resolution,
+            tolerance=args.tolerance,
         )  # fmt: skip
     if args.short:
         settings = settings.with_(**{**SHORT, "bridges": SHORT["bridges"] if args.bridges else ()})

@@ -69,7 +69,7 @@ def _state(model, road_name, settings):
     road = make_road(road_name, 0, bridge, SPEED * 0.9)
     passes = group_passes(bridge, road, 0, SPEED, TRAFFIC, "two_axle_car", settings)
     bands = search_bands(bridge.true_hz, settings.band_width)
-    rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves)
+    rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves, settings.tolerance)
     return rows, bridge.true_hz
 
 

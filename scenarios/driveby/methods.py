@@ -30,8 +30,18 @@ from scipy import signal as sps
 from bridge_ffrf import validation as v
 
 from .identify import DEFAULT_GRID, amplitude_spectrum, check_duration, fdd_spectrum, pick_peak
-from .quality import Identification, context_flags, peak_flags, spread_flags, value_at, warn_untrusted
+from .quality import (
+    DEFAULT_TOLERANCE,
+    Identification,
+    context_flags,
+    peak_flags,
+    spread_flags,
+    value_at,
+    warn_untrusted,
+)
+from .split import split_bias
 from .ssi import ssi_cov
+from .uncertainty import frequency_uncertainty
 
 #: Resampling of a record for SSI-COV: this many times the highest band edge [-] (ours: 4 keeps
 #: the modes well below Nyquist and the correlation lags few).
@@ -105,6 +115,17 @@ def _ssi(x, fs, bands) -> list[tuple[float, bool]]:
     return [(f, False) for f, _, _ in ssi_cov(y, fd, bands, max_order=order, block_rows=rows, criteria=SSI_CRITERIA)]
 
 
+def _model_pick(m: Method, bands, band):
+    """The peak picking of method ``m`` in ``band`` as a function of an (n, 1) record and its rate
+    (``split.split_bias``); a multichannel method sees the record twice."""
+
+    def pick(y, fs):
+        y = np.column_stack([y, y]) if m.multichannel else y
+        return _pick(*m.spectrum(y, fs, bands), band)[0]
+
+    return pick
+
+
 def _road_share(spectrum, road, fs, bands, f_id, a_id) -> float | None:
     if road is None or not np.isfinite(f_id) or a_id <= 0:
         return None
@@ -122,6 +143,7 @@ def identify_flagged(
     resolution=None,
     warn: bool = True,
     splits=None,
+    tolerance: float = DEFAULT_TOLERANCE,
 ) -> list[Identification]:
     """Flagged frequencies [Hz] of each band by ``method`` (a key of ``METHODS``).
 
@@ -142,7 +164,9 @@ def identify_flagged(
     warn : bool
         Warn (``UntrustedIdentification``) when a mode is flagged.
     splits : sequence of float, optional
-        Per band, the mode's driving split v / (2 L_k) [Hz] (flag ``"split"``; ``driving_splits``).
+        Per band, the mode's driving split v / (2 L_k) [Hz] (flag ``"split"``).
+    tolerance : float
+        The error the user accepts, a share of the frequency [-] (flags ``"imprecise"``, ``"split"``).
     """
     v.choice("identify_flagged", "method", method, tuple(m for m in METHODS if m != "peak-average"))
     x = np.asarray(signals, float)
@@ -153,14 +177,18 @@ def identify_flagged(
     check_duration(x.shape[0] / fs, resolution, "fdd" if method == "fdd" else "peak")
     f, a = m.spectrum(x, fs, bands)
     picks = _ssi(x, fs, bands) if method == "ssi-cov" else [_pick(f, a, b) for b in bands]
-    rf = fs / x.shape[0]  # 1 / T [Hz]
+    # 1 / T of the method's window [Hz]: the record, or FDD's segments of half of it
+    rf = (2.0 if method == "fdd" else 1.0) * fs / x.shape[0]
     out = []
     splits = [0.0] * len(bands) if splits is None else list(splits)
     for band, (f_id, edge), split in zip(bands, picks, splits, strict=True):
         snr, flags = peak_flags(f, a, band, f_id, edge, rf)
-        ident = Identification(f_id, snr, flags)
+        ident = Identification(f_id, snr, flags, frequency_uncertainty(snr, 1.0 / rf))
         share = _road_share(m.spectrum, road, fs, bands, f_id, value_at(f, a, f_id) if np.isfinite(f_id) else 0.0)
-        out.append(context_flags(ident, rf, vehicle_hz, share, split))
+        bias = (
+            split if method == "ssi-cov" else split_bias(_model_pick(m, bands, band), f_id, split, x.shape[0] / fs, fs)
+        )
+        out.append(context_flags(ident, rf, vehicle_hz, share, bias, tolerance))
     if warn:
         warn_untrusted(out, f"identify_flagged ({method})")
     return out
@@ -186,19 +214,20 @@ def average_spectrum(signals, fs: float, bands, grid: float = DEFAULT_GRID):
 
 
 def identify_average(
-    signals, fs: float, bands, vehicle_hz=(), roads=None, warn: bool = True, splits=None
-) -> list[Identification]:
+    signals, fs: float, bands, vehicle_hz=(), roads=None, warn: bool = True, splits=None,
+    tolerance: float = DEFAULT_TOLERANCE,
+) -> list[Identification]:  # fmt: skip
     """Flagged frequencies [Hz] of each band from the passes' averaged spectrum ("peak-average").
 
     ``signals``: the passes' records ((n_k,) arrays, same ``fs``); ``roads``: their road-only parts,
     optional; ``splits``: per band, the largest driving split of the passes [Hz] (as
-    ``identify_flagged``). The flag ``"spread"`` is added where the passes' own peaks disagree by
-    more than the resolution of the shortest pass.
+    ``identify_flagged``); ``tolerance`` the error the user accepts [-]. The flag ``"spread"`` is
+    added where the passes' own peaks span more than that (``quality.spread_flags``). The
+    uncertainty is that of the shortest pass.
     """
     f, a, scales = average_spectrum(signals, fs, bands)
     rf = fs / min(len(x) for x in signals)
-    singles = [[Identification(*_pick(*amplitude_spectrum(np.asarray(x, float), fs), b)[:1], 0.0) for b in bands]
-               for x in signals]  # fmt: skip
+    singles = [amplitude_spectrum(np.asarray(x, float), fs) for x in signals]
     road_avg = None
     if roads is not None:
         power = [np.interp(f, *_sq(amplitude_spectrum(np.asarray(r, float), fs), scale))
@@ -212,8 +241,10 @@ def identify_average(
         if road_avg is not None and np.isfinite(f_id):
             share = value_at(f, road_avg, f_id) / value_at(f, a, f_id)
         split = 0.0 if splits is None else splits[k]
-        ident = context_flags(Identification(f_id, snr, flags), rf, vehicle_hz, share, split)
-        if len(signals) > 1 and spread_flags([s[k] for s in singles], rf):
+        ident = Identification(f_id, snr, flags, frequency_uncertainty(snr, 1.0 / rf))
+        bias = split_bias(_model_pick(METHODS["peak"], bands, band), f_id, split, 1.0 / rf, fs)
+        ident = context_flags(ident, rf, vehicle_hz, share, bias, tolerance)
+        if spread_flags([Identification(_pick(fp, ap, band)[0], 0.0) for fp, ap in singles], tolerance):
             ident = ident.with_flags("spread")
         out.append(ident)
     if warn:

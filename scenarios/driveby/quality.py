@@ -1,6 +1,8 @@
 """Quality flags on identified frequencies, and the warning when an answer is not to be trusted.
 
-Every identified frequency carries a tuple of flags (empty: trusted):
+Every identified frequency carries a tuple of flags (empty: trusted) and its standard
+uncertainty [Hz]. The flags that weigh precision compare it with the error the user accepts,
+``tolerance`` (a share of the frequency; ``DEFAULT_TOLERANCE``, 5 %, the issue's worst case):
 
 - ``"none"``: no peak or stable pole in the search band at all;
 - ``"edge"``: the largest value of the band is at one of its ends (a slope, not a peak);
@@ -10,16 +12,16 @@ Every identified frequency carries a tuple of flags (empty: trusted):
 - ``"vehicle"``: within one resolution 1 / T of a natural frequency of the sensor vehicle;
 - ``"road"``: the road alone (the road-only part of the same signal, from a measured profile)
   explains at least ``ROAD_SHARE`` of the amplitude at the identified frequency;
-- ``"spread"``: the passes of one group disagree by more than the resolution 1 / T;
+- ``"spread"``: the passes of one group disagree by more than the accepted error
+  (``spread_flags``);
 - ``"blind"``: the two-point residual keeps less than ``BLIND_MIN`` of the mode
   (``residual.blind_factor``);
-- ``"split"``: the moving sensor sees the mode's frequency split into f -+ v / (2 L_k) (L_k
-  the length of a half-wave of the mode along its path; Yang, Lin & Yau 2004, ``closed_form``),
-  and the split is more than ``SPLIT_MAX`` of the frequency: the peak may be a shifted line,
-  not the bridge's frequency;
-- ``"coarse"``: the record holds fewer than ``MIN_CYCLES`` cycles of the identified frequency,
-  so that half its resolution, 1 / (2 T), is more than 5 % of the frequency: the peak's place
-  within its own main lobe is a guess, however clean the peak looks.
+- ``"split"`` and ``"imprecise"``: the error budget, the method's bias from the moving
+  sensor's split of the mode into f -+ v / (2 L_k) (``split.split_bias``; Yang, Lin & Yau 2004)
+  plus ``COVERAGE`` times the frequency's standard uncertainty (``uncertainty``: the noise about
+  the peak over the record's length, the Cramer-Rao reasoning of Rife & Boorstyn 1974), is more
+  than the accepted error; named ``"split"`` where the bias is the larger part, ``"imprecise"``
+  where the noise is.
 
 A flagged result never counts as a success (``report``). ``warn_untrusted`` issues an
 ``UntrustedIdentification`` warning naming each flagged mode and why.
@@ -40,13 +42,12 @@ ROAD_SHARE = 0.5
 #: Smallest residual gain 2 abs(sin(pi f tau)) of a trusted residual [-] (ours: below it the
 #: residual holds less than half of the single contact point's bridge vibration).
 BLIND_MIN = 0.5
-#: Fewest cycles of the identified frequency a record must hold [-] (ours: 10, so that half the
-#: resolution 1 / (2 T) is at most 5 % of the frequency, the issue's worst-case bound).
-MIN_CYCLES = 10.0
-#: Largest driving split v / (2 L_k) of a trusted frequency, as a share of it [-] (the issue's
-#: worst-case bound, 5 %, as for ``MIN_CYCLES``: a peak on a shifted line is that far off).
-SPLIT_MAX = 0.05
-FLAGS = ("none", "edge", "snr", "vehicle", "road", "spread", "blind", "coarse", "split")
+#: The error a user accepts by default, a share of the frequency [-] (the issue's worst case, 5 %).
+DEFAULT_TOLERANCE = 0.05
+#: Coverage factor of the standard uncertainty [-]: a normal error is within 1.96 standard
+#: deviations 95 % of the time (ISO/IEC Guide 98-3, GUM, 6.3).
+COVERAGE = 1.96
+FLAGS = ("none", "edge", "snr", "vehicle", "road", "spread", "blind", "imprecise", "split")
 
 
 class UntrustedIdentification(UserWarning):
@@ -55,11 +56,13 @@ class UntrustedIdentification(UserWarning):
 
 @dataclass(frozen=True)
 class Identification:
-    """One identified frequency [Hz] (NaN if none), its peak-to-median ratio [-] and its flags."""
+    """One identified frequency [Hz] (NaN if none), its peak-to-median ratio [-], its flags and
+    its standard uncertainty [Hz] (``uncertainty.frequency_uncertainty``; NaN if not known)."""
 
     frequency: float
     snr: float
     flags: tuple[str, ...] = ()
+    uncertainty: float = float("nan")
 
     def __post_init__(self) -> None:
         for f in self.flags:
@@ -76,7 +79,8 @@ class Identification:
         return "+".join(self.flags) or "ok"
 
     def with_flags(self, *more: str) -> Identification:
-        return Identification(self.frequency, self.snr, tuple(dict.fromkeys(self.flags + more)))
+        flags = tuple(dict.fromkeys(self.flags + more))
+        return Identification(self.frequency, self.snr, flags, self.uncertainty)
 
 
 def value_at(frequency, amplitude, f: float) -> float:
@@ -99,20 +103,28 @@ def peak_flags(frequency, amplitude, band, f_id: float, at_edge: bool, resolutio
 
 
 def context_flags(
-    ident: Identification, resolution: float, vehicle_hz=(), road_share: float | None = None, split: float = 0.0
+    ident: Identification,
+    resolution: float,
+    vehicle_hz=(),
+    road_share: float | None = None,
+    bias: float = 0.0,
+    tolerance: float = DEFAULT_TOLERANCE,
 ):
-    """``ident`` with ``"vehicle"``, ``"road"``, ``"coarse"`` and ``"split"`` added where they apply.
+    """``ident`` with ``"vehicle"``, ``"road"``, ``"split"`` or ``"imprecise"`` added where they apply.
 
     Parameters
     ----------
     resolution : float
-        1 / T of the record [Hz].
+        1 / T of the method's window (the record; FDD: its segments) [Hz].
     vehicle_hz : sequence of float
         The sensor vehicle's natural frequencies [Hz].
     road_share : float, optional
         Road-only amplitude over the signal's amplitude at the identified frequency [-].
-    split : float
-        The driving split v / (2 L_k) of the mode [Hz] (``"split"``; 0: not known).
+    bias : float
+        The method's bias from the driving split [Hz] (``split.split_bias``; 0: none, NaN: the
+        method loses the mode on the split's model, so flagged).
+    tolerance : float
+        The error the user accepts, a share of the frequency [-].
     """
     f = ident.frequency
     if not np.isfinite(f):
@@ -122,17 +134,23 @@ def context_flags(
         more.append("vehicle")
     if road_share is not None and road_share >= ROAD_SHARE:
         more.append("road")
-    if f < MIN_CYCLES * resolution:
-        more.append("coarse")
-    if split > SPLIT_MAX * f:
-        more.append("split")
+    shift = abs(bias) if np.isfinite(bias) else float("inf")
+    noise = COVERAGE * ident.uncertainty if np.isfinite(ident.uncertainty) else 0.0
+    if shift + noise > tolerance * f:
+        more.append("split" if shift > noise else "imprecise")
     return ident.with_flags(*more)
 
 
-def spread_flags(idents: list[Identification], resolution: float) -> bool:
-    """True when the passes' frequencies span more than ``resolution`` [Hz] (or one has none)."""
-    f = np.array([i.frequency for i in idents])
-    return bool(not np.isfinite(f).all() or f.max() - f.min() > resolution)
+def spread_flags(idents: list[Identification], tolerance: float = DEFAULT_TOLERANCE) -> bool:
+    """True when the passes of a group disagree by more than the accepted error: their
+    frequencies span more than ``tolerance`` of their median, so that they cannot all be within
+    half of it of one frequency, and which of them is off cannot be told; or some passes find
+    the mode and others do not."""
+    f = np.array([i.frequency for i in idents], float)
+    found = f[np.isfinite(f)]
+    if found.size < len(f):
+        return found.size > 0
+    return bool(found.size >= 2 and found.max() - found.min() > tolerance * float(np.median(found)))
 
 
 def warn_untrusted(idents, where: str = "drive-by identification", stacklevel: int = 2) -> None:

@@ -15,7 +15,7 @@ from . import summary as s
 from .damage import DAMAGE_COLUMNS, SPAN, ZONE, smallest_detectable
 from .study import COLUMNS, ROADS
 
-FLOATS = ("speed [m/s]", "f_true [Hz]", "f_identified [Hz]", "error [-]")
+FLOATS = ("speed [m/s]", "f_true [Hz]", "f_identified [Hz]", "error [-]", "uncertainty [Hz]")
 
 
 def write_csv(rows, path: Path, columns=COLUMNS) -> Path:
@@ -36,7 +36,7 @@ def read_csv(path: Path) -> list[dict]:
         for r in csv.DictReader(f):
             row = dict(r)
             for c in FLOATS:
-                row[c] = float(row[c])
+                row[c] = float(row.get(c, "nan"))  # a study written before its "uncertainty [Hz]": NaN
             row["sample"], row["mode"] = int(row["sample"]), int(row["mode"])
             row["pass"] = row["pass"] if row["pass"] == "all" else int(row["pass"])
             row["traffic"] = row["traffic"] == "True"
@@ -94,6 +94,32 @@ def flag_lines(rows, bridges) -> list[str]:
     return lines
 
 
+def confusion_lines(rows) -> list[str]:
+    """Per road class and flag: the rows it flags that are wrong (more than ``summary.TOLERANCE``
+    off, or none) and right; and the unflagged ones, silent wrong and right."""
+    lines = ["| road | flag | flagged and wrong | flagged and right |", "|---|---|---|---|"]
+    for road in ROADS:
+        table = s.flag_confusion(rows, road)
+        for flag in sorted(table, key=lambda f: (f in ("any", "unflagged"), -sum(table[f]))):
+            wrong, right = table[flag]
+            name = {"any": "any flag", "unflagged": "unflagged (silent wrong / right)"}.get(flag, f"`{flag}`")
+            lines.append(f"| {road} | {name} | {wrong} | {right} |")
+    return lines
+
+
+def smooth_lines(rows, bridges) -> list[str]:
+    """Per bridge and method on the smooth road up to 5 m/s (mode 1, alone): the worst error with
+    the flags aside, the shares flagged and below the noise, and the noise's 95 % bound on the
+    frequency of the others (median)."""
+    lines = ["| bridge | signal, method | worst abs(error), flags aside [%] | flagged [%] | below the noise [%] "
+             "| noise's 95 % bound 1.96 u / f, median [%] |", "|---|---|---|---|---|---|"]  # fmt: skip
+    for b in bridges:
+        for (sig, met), (worst, flagged, below, bound) in s.smooth_bounds(rows, b).items():
+            lines.append(f"| {b} | {sig}, {met} | {_pct(worst)} | {100 * flagged:.0f} | {100 * below:.0f} "
+                         f"| {_pct(bound)} |")  # fmt: skip
+    return [line.replace("| failed |", "| none found |") for line in lines]
+
+
 DAMAGE_HEAD = (
     "| road | loss | mode | true drop [%] | identified drop [%] | within 25 % | flag | detected "
     "| x true [m] | x identified [m] | within L/8 |"
@@ -145,7 +171,20 @@ def summary_markdown(rows, damage, settings, command: str, wall_time_s: float) -
         "## Flagged and silent wrong results", "",
         f"Share of the results flagged, and of the unflagged ones more than {100 * s.TOLERANCE:g} % off (silent), "
         "per road class, all speeds, modes, methods and traffic:", "",
-        *flag_lines(rows, bridges),
+        *flag_lines(rows, bridges), "",
+        "## What the flags catch", "",
+        f"Per road class (all bridges, speeds, modes, methods and traffic), the rows each flag marks that are "
+        f"wrong (more than {100 * s.TOLERANCE:g} % off, or none found) and right; a row with several flags counts "
+        "under each:", "",
+        *confusion_lines(rows), "",
+        "## The smooth road up to 5 m/s", "",
+        "Mode 1 without other traffic: the worst error of each method with the flags set aside, the share "
+        "flagged, the share whose peak does not stand above the noise (flag `snr` or `none`: the car does not "
+        "excite the bridge above the accelerometers' noise, and no method finds it), and for the others the "
+        "median of the noise's 95 % bound on the frequency (1.96 standard uncertainties, "
+        "`scenarios.driveby.uncertainty`): where it is near or above 1 %, the record is too short for 1 %, "
+        "whatever the method.", "",
+        *smooth_lines(rows, bridges),
     ]  # fmt: skip
     for b in bridges:
         f_true = sorted({r["f_true [Hz]"] for r in rows if r["bridge"] == b})

@@ -20,7 +20,7 @@ import numpy as np
 from .contact import contact_accelerations, road_accelerations, vehicle_response
 from .identify import check_duration
 from .methods import identify_average, identify_flagged
-from .quality import BLIND_MIN, spread_flags
+from .quality import BLIND_MIN, DEFAULT_TOLERANCE, spread_flags
 from .residual import blind_factor, contact_residual, pairs_on_track
 
 PASS_METHODS = {"body": ("peak",), "contact": ("peak", "ssi-cov", "fdd"), "residual": ("peak", "ssi-cov")}
@@ -67,16 +67,26 @@ def vehicle_frequencies(model) -> tuple[float, ...]:
     return tuple(float(f) for f in np.sqrt(np.abs(eigh(K, M, eigvals_only=True))) / (2 * np.pi))
 
 
-def _blind(idents, lag):
+def _blind(idents, lag, design_hz):
+    """``idents`` flagged ``"blind"`` where the residual keeps less than ``BLIND_MIN`` of a mode at
+    the identified frequency or at the mode's design frequency (the search band's, ``design_hz``
+    [Hz]): a residual blind at the mode shows whatever else is in the band."""
     if lag is None:
         return idents
-    return [i.with_flags("blind") if np.isfinite(i.frequency) and blind_factor(i.frequency, *lag) < BLIND_MIN else i
-            for i in idents]  # fmt: skip
+
+    def blind(f):
+        return np.isfinite(f) and blind_factor(f, *lag) < BLIND_MIN
+
+    return [i.with_flags("blind") if np.isfinite(i.frequency) and (blind(i.frequency) or blind(fd)) else i
+            for i, fd in zip(idents, design_hz, strict=True)]  # fmt: skip
 
 
-def group_rows(passes: list[PassSignals], bands, true_hz, resolution: float, half_waves=None) -> list[dict]:
-    """Rows (pass, signal, method, mode, f_true, f_identified, error, flag) of a group of passes;
-    ``half_waves`` [m]: each mode's half-wave length on the path (the ``"split"`` flag; None: none)."""
+def group_rows(
+    passes: list[PassSignals], bands, true_hz, resolution: float, half_waves=None, tolerance=DEFAULT_TOLERANCE
+) -> list[dict]:
+    """Rows (pass, signal, method, mode, f_true, f_identified, error, flag, uncertainty) of a group;
+    ``half_waves`` [m]: each mode's half-wave length on the path (the ``"split"`` flag; None: none);
+    ``tolerance`` [-]: the error the user accepts (``quality``)."""
     rows = []
     first = passes[0]
 
@@ -93,13 +103,11 @@ def group_rows(passes: list[PassSignals], bands, true_hz, resolution: float, hal
             per_pass = []
             for p in passes:
                 x, road = p.signals[signal]
-                found = identify_flagged(
-                    x, p.fs, bands, method, p.vehicle_hz, road, resolution, warn=False, splits=splits(p.speed)
-                )
-                per_pass.append(_blind(found, p.lag) if signal == "residual" else found)
-            rf = first.fs / x0.shape[0]
+                found = identify_flagged(x, p.fs, bands, method, p.vehicle_hz, road, resolution, False,
+                                         splits(p.speed), tolerance)  # fmt: skip
+                per_pass.append(_blind(found, p.lag, true_hz) if signal == "residual" else found)
             for k in range(len(bands)):
-                spread = len(passes) > 1 and spread_flags([found[k] for found in per_pass], rf)
+                spread = spread_flags([found[k] for found in per_pass], tolerance)
                 for j, found in enumerate(per_pass):
                     ident = found[k].with_flags("spread") if spread else found[k]
                     rows.append(_row(j, signal, method, k, ident, true_hz[k]))
@@ -108,8 +116,8 @@ def group_rows(passes: list[PassSignals], bands, true_hz, resolution: float, hal
             xs = [p.signals[signal][0][:, 0] for p in passes]
             roads = [p.signals[signal][1][:, 0] for p in passes]
             fastest = max(p.speed for p in passes)
-            found = identify_average(xs, first.fs, bands, first.vehicle_hz, roads, warn=False, splits=splits(fastest))
-            found = _blind(found, first.lag) if signal == "residual" else found
+            found = identify_average(xs, first.fs, bands, first.vehicle_hz, roads, False, splits(fastest), tolerance)
+            found = _blind(found, first.lag, true_hz) if signal == "residual" else found
             rows += [_row("all", signal, "peak-average", k, ident, true_hz[k]) for k, ident in enumerate(found)]
     return rows
 
@@ -128,4 +136,5 @@ def _row(pass_, signal, method, k, ident, f_true) -> dict:
     return {
         "pass": pass_, "signal": signal, "method": method, "mode": k + 1, "f_true [Hz]": float(f_true),
         "f_identified [Hz]": ident.frequency, "error [-]": (ident.frequency - f_true) / f_true, "flag": ident.flag,
+        "uncertainty [Hz]": float(ident.uncertainty),
     }  # fmt: skip

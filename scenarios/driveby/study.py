@@ -23,6 +23,7 @@ from .bridges import PAPER_MODES, STUDY_BRIDGES, study_bridge, user_bridge
 from .contact import DEFAULT_F_MAX
 from .identify import search_bands
 from .passes import crossing, make_road, road_under_tyres, run_pass
+from .quality import DEFAULT_TOLERANCE
 from .runs import group_rows, pass_signals
 from .sensors import SENSOR_VEHICLES, SensorNoise, measure
 
@@ -32,7 +33,7 @@ ROADS = ("smooth", "A", "B", "C")
 SPEED_FACTORS = (1.0, 1.1, 0.9)
 COLUMNS = (
     "bridge", "speed [m/s]", "road", "sample", "pass", "traffic", "sensor", "signal", "method", "mode",
-    "f_true [Hz]", "f_identified [Hz]", "error [-]", "flag",
+    "f_true [Hz]", "f_identified [Hz]", "error [-]", "flag", "uncertainty [Hz]",
 )  # fmt: skip
 
 
@@ -69,6 +70,9 @@ class DriveBySettings:
         Low-pass of the contact-point back-calculation [Hz].
     paper_modes : int
         Modes of the paper bridge's and users' bridges' modal models.
+    tolerance : float
+        The error the user accepts, a share of the frequency [-] (the flags ``"imprecise"``,
+        ``"split"`` and ``"spread"``, ``quality``).
     """
 
     bridges: tuple[str, ...] = BRIDGES
@@ -85,6 +89,7 @@ class DriveBySettings:
     band_width: float = 0.25
     f_max: float = DEFAULT_F_MAX
     paper_modes: int = PAPER_MODES
+    tolerance: float = DEFAULT_TOLERANCE
 
     def __post_init__(self) -> None:
         for name, valid in (("bridges", BRIDGES), ("roads", ROADS), ("sensors", tuple(SENSOR_VEHICLES))):
@@ -108,6 +113,7 @@ class DriveBySettings:
         v.positive("DriveBySettings", "band_width", self.band_width)
         v.positive("DriveBySettings", "f_max", self.f_max, "Hz")
         v.integer("DriveBySettings", "paper_modes", self.paper_modes, low=4)
+        v.number("DriveBySettings", "tolerance", self.tolerance, low=0.0, high=1.0, low_open=True, high_open=True)
 
     def with_(self, **changes) -> DriveBySettings:
         return dataclasses.replace(self, **changes)
@@ -157,7 +163,8 @@ def run_study(settings: DriveBySettings, progress=None) -> list[dict]:
                             passes = group_passes(bridge, profile, sample, speed, traffic, sensor, settings)
                             common = {"bridge": bridge.name, "speed [m/s]": speed, "road": road, "sample": sample,
                                       "traffic": traffic, "sensor": sensor}  # fmt: skip
-                            found = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves)
+                            found = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves,
+                                               settings.tolerance)  # fmt: skip
                             rows += [{**common, **r} for r in found]
                             if progress is not None:
                                 progress(f"{bridge.name} {road} {sample} {speed:g} m/s traffic {traffic} {sensor}")

@@ -18,6 +18,7 @@ SMOOTH_TARGET = {"speed": 5.0, "bound": 0.01}
 
 def select(rows, **where) -> list[dict]:
     """The rows whose columns equal ``where``'s values (a tuple value: any of them)."""
+
     def ok(r, k, x):
         return r[k] in x if isinstance(x, tuple) else r[k] == x
 
@@ -86,3 +87,42 @@ def median_error(rows, **where) -> float:
     """Median abs(error) [-] of the rows matching ``where``, flagged rows failed (inf); NaN if none."""
     picked = select(rows, **where)
     return float(np.median(scored(picked))) if picked else float("nan")
+
+
+def flag_confusion(rows, road: str) -> dict:
+    """For ``road``: flag -> (flagged and wrong, flagged and right) counts, a row counted under
+    each of its flags; with ``"any"`` (every flagged row) and ``"unflagged"`` (silent wrong,
+    right). Wrong: more than ``TOLERANCE`` off, or no frequency."""
+    picked = select(rows, road=road)
+    wrong = [not np.isfinite(r["error [-]"]) or abs(r["error [-]"]) > TOLERANCE for r in picked]
+    out: dict = {}
+    for r, w in zip(picked, wrong, strict=True):
+        for f in r["flag"].split("+") if r["flag"] != "ok" else ():
+            counts = out.setdefault(f, [0, 0])
+            counts[0 if w else 1] += 1
+    for name, keep in (("any", lambda r: r["flag"] != "ok"), ("unflagged", lambda r: r["flag"] == "ok")):
+        on = [w for r, w in zip(picked, wrong, strict=True) if keep(r)]
+        out[name] = [sum(on), len(on) - sum(on)]
+    return {k: tuple(v) for k, v in out.items()}
+
+
+def smooth_bounds(rows, bridge: str) -> dict:
+    """(signal, method) -> (worst abs(error) [-] flags aside, share flagged [-], share below the
+    noise [-] (flag ``"snr"`` or ``"none"``), median of the noise's 95 % bound ``quality.COVERAGE``
+    u / f over the others [-]) on the smooth-road target's rows of ``bridge``."""
+    from .quality import COVERAGE
+
+    on = select(rows, bridge=bridge, mode=1, traffic=False, road="smooth")
+    picked = [r for r in on if r["speed [m/s]"] <= SMOOTH_TARGET["speed"]]
+    out = {}
+    for sm in methods_of(picked):
+        g = [r for r in picked if (r["signal"], r["method"]) == sm]
+        e = np.array([abs(r["error [-]"]) if np.isfinite(r["error [-]"]) else np.inf for r in g])
+        below = [bool({"snr", "none"} & set(r["flag"].split("+"))) for r in g]
+        bound = np.array(
+            [COVERAGE * r["uncertainty [Hz]"] / r["f_identified [Hz]"] for r, b in zip(g, below, strict=True) if not b]
+        )
+        finite = bound[np.isfinite(bound)]
+        out[sm] = (float(e.max()), float(np.mean([r["flag"] != "ok" for r in g])), float(np.mean(below)),
+                   float(np.median(finite)) if finite.size else float("nan"))  # fmt: skip
+    return out

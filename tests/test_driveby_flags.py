@@ -1,0 +1,122 @@
+"""Drive-by quality flags that fire where the answer is not to be trusted, and only there
+(scenarios.driveby.quality, .uncertainty, .split): each changed flag fires on a constructed
+wrong case and stays quiet on a constructed right one."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from scenarios.driveby.identify import amplitude_spectrum, pick_peak
+from scenarios.driveby.methods import identify_average, identify_flagged
+from scenarios.driveby.quality import Identification, peak_flags, spread_flags
+from scenarios.driveby.runs import _blind
+from scenarios.driveby.split import moving_mode
+from scenarios.driveby.uncertainty import PEAK_KAPPA, frequency_uncertainty, peak_uncertainty_factor
+
+FS = 100.0  # [Hz]
+
+
+def test_peak_uncertainty_factor_closed_forms():
+    # no window, constant amplitude: the Cramer-Rao bound itself (Rife & Boorstyn 1974),
+    # sqrt(3/2) / (pi s T); Hann: int w u^2 = 1/24 - 1/(4 pi^2), int w^2 u^2 = 1/32 - 1/(4 pi^2)
+    # + 1/(64 pi^2), int w^2 = 3/8 (w = cos^2(pi u), u in [-1/2, 1/2]); 1e-6: the trapezoid rule
+    assert peak_uncertainty_factor(window="boxcar") == pytest.approx(np.sqrt(1.5), rel=1e-6)
+    i1, i2 = 1 / 24 - 1 / (4 * np.pi**2), 1 / 32 - 1 / (4 * np.pi**2) + 1 / (64 * np.pi**2)
+    hann = 0.5 * np.sqrt(0.25 * i2 / (2 * 0.375 * i1**2))
+    assert peak_uncertainty_factor() == pytest.approx(hann, rel=1e-6)
+    assert PEAK_KAPPA > hann  # the half-sine envelope spends part of the record at low amplitude
+
+
+def test_frequency_uncertainty_matches_a_monte_carlo_of_the_peak_picking():
+    # a mode seen through one half-wave (2.5 Hz, 5 s) in white noise: the standard deviation of
+    # identify's own peak picking over 300 noise seeds against the formula from each record's
+    # peak-to-median ratio; 15 %: the sampling error of a standard deviation from 300 draws is
+    # 4 %, and the ratio's median is itself a noisy estimate of the background
+    rng = np.random.default_rng(3)
+    t = np.arange(0, 5.0, 1 / FS)
+    clean = np.sin(np.pi * t / 5.0) * np.cos(2 * np.pi * 2.5 * t)
+    found, predicted = [], []
+    for _ in range(300):
+        x = clean + 1.0 * rng.standard_normal(len(t))
+        f, a = amplitude_spectrum(x, FS)
+        f_id = pick_peak(f, a, (2.0, 3.0))
+        snr, _ = peak_flags(f, a, (2.0, 3.0), f_id, False, 1 / 5.0)
+        found.append(f_id)
+        predicted.append(frequency_uncertainty(snr, 5.0))
+    assert np.std(found) == pytest.approx(np.median(predicted), rel=0.15)
+
+
+def test_imprecise_fires_where_the_noise_moves_the_peak_beyond_the_tolerance():
+    # wrong case: a weak mode in a 4 s record, over 400 seeds; some answers are more than 5 % off,
+    # and among the unflagged ones at most 5 % are (the budget is a 95 % bound; measured 2.4 %,
+    # with 38 % flagged). Right case: the same mode four times stronger, every answer within
+    # 5 % (measured 2 % at worst), no flag.
+    rng = np.random.default_rng(5)
+    t = np.arange(0, 4.0, 1 / FS)
+    mode = np.sin(np.pi * t / 4.0) * np.cos(2 * np.pi * 2.0 * t)
+    for scale, wrong in ((2.0, True), (0.5, False)):
+        errors, flagged = [], []
+        for _ in range(400):
+            (ident,) = identify_flagged(mode + scale * rng.standard_normal(len(t)), FS, [(1.6, 2.5)], warn=False)
+            errors.append(abs(ident.frequency / 2.0 - 1))
+            flagged.append(not ident.trusted)
+        errors, flagged = np.array(errors), np.array(flagged)
+        if wrong:
+            assert np.any(errors > 0.05) and np.mean(errors[~flagged] > 0.05) <= 0.05
+            assert np.mean(flagged) > np.mean(errors > 0.05)
+        else:
+            assert errors.max() < 0.05 and not flagged.any()
+
+
+def test_split_fires_on_a_fast_crossing_and_not_on_a_slow_one():
+    # the model record of a 2.5 Hz mode seen from a vehicle crossing one 25 m half-wave: at
+    # 20 m/s (split 0.4 Hz, 16 % of f) the upper line outweighs the lower and the peak sits more
+    # than 5 % above f: flagged "split"; at 2 m/s (split 0.04 Hz) the peak is within 1 %: quiet
+    for speed, wrong in ((20.0, True), (2.0, False)):
+        split = speed / (2 * 25.0)
+        x = moving_mode(2.5, split, 25.0 / speed, FS)
+        (ident,) = identify_flagged(x, FS, [(2.0, 3.2)], splits=[split], warn=False)
+        assert (abs(ident.frequency / 2.5 - 1) > 0.05) == wrong
+        assert ident.flags == (("split",) if wrong else ())
+
+
+def test_split_fires_where_the_shape_changes_sign():
+    # two half-waves along the path (a 10 Hz mode, 12.5 m half-waves at 15 m/s, split 0.6 Hz):
+    # the spectrum has a dip at f and the peak is on a line, 6 % off: flagged; a tolerance of
+    # 10 % accepts it
+    split, duration = 15.0 / (2 * 12.5), 25.0 / 15.0
+    x = moving_mode(10.0, split, duration, FS)
+    (ident,) = identify_flagged(x, FS, [(8.0, 12.5)], splits=[split], warn=False)
+    assert abs(ident.frequency / 10.0 - 1) > 0.05 and ident.flags == ("split",)
+    (loose,) = identify_flagged(x, FS, [(8.0, 12.5)], splits=[split], warn=False, tolerance=0.10)
+    assert loose.trusted
+
+
+def test_spread_fires_on_passes_that_disagree_beyond_the_tolerance():
+    def passes(*f):
+        return [Identification(x, 10.0) for x in f]
+
+    assert spread_flags(passes(2.0, 2.3, 2.1))  # 14 % apart: one of them is off
+    assert not spread_flags(passes(2.0, 2.05, 1.98))  # 3.5 %: within the accepted 5 %
+    assert spread_flags(passes(2.0, float("nan"), 2.01))  # a pass that does not find the mode
+    assert not spread_flags(passes(2.0, 2.09), tolerance=0.05) and spread_flags(passes(2.0, 2.11), tolerance=0.05)
+    t = np.arange(0, 10, 1 / FS)
+    envelope = np.sin(np.pi * t / 10)
+    (found,) = identify_average(
+        [envelope * np.sin(2 * np.pi * f * t) for f in (2.0, 2.3)], FS, [(1.5, 2.8)], warn=False
+    )
+    assert "spread" in found.flags
+    (same,) = identify_average(
+        [envelope * np.sin(2 * np.pi * f * t) for f in (2.0, 2.02)], FS, [(1.5, 2.8)], warn=False
+    )
+    assert "spread" not in same.flags
+
+
+def test_blind_at_the_design_frequency():
+    # a residual with a 0.6 s lag is blind at 10 Hz (f tau = 6): a peak found at 10.6 Hz (where
+    # the residual keeps 1.8 of the mode) is not the mode's, and is flagged; at 2.52 Hz it is not
+    lag = (2.7, 4.5)  # spacing [m], speed [m/s]: tau = 0.6 s
+    (high,) = _blind([Identification(10.6, 10.0)], lag, [10.0])
+    (low,) = _blind([Identification(2.6, 10.0)], lag, [2.52])
+    assert high.flags == ("blind",) and low.trusted
