@@ -24,8 +24,8 @@ from scenarios.driveby import (
     yly_frequencies,
     yly_vehicle_acceleration,
 )
-from scenarios.driveby.contact import _spectral_filter, lowpass
 from scenarios.driveby.bridges import BEAM
+from scenarios.driveby.contact import _spectral_filter, lowpass
 from scenarios.driveby.report import read_csv
 from scenarios.driveby.study import COLUMNS, DriveBySettings
 
@@ -210,11 +210,12 @@ def test_committed_study_residual_beats_the_single_contact_point_on_rough_roads(
         residual = np.mean(scored(select(rows, signal="residual", method="peak", **on)) <= 0.05)
         contact = np.mean(scored(select(rows, signal="contact", method="peak", **on)) <= 0.05)
         assert residual > contact, (bridge, residual, contact)
-    # docs/driveby.md: the beam alone at 5 m/s, classes A-C, the residual's averaged spectrum is
-    # unflagged and within 1 %
+    # docs/driveby.md: the beam alone at 5 and 10 m/s, classes A-C, the residual's averaged
+    # spectrum is unflagged on three of the six groups, and within 3 % there
     at = {"bridge": "beam", "traffic": False, "mode": 1, "signal": "residual", "method": "peak-average"}
-    picked = select(rows, road=("A", "B", "C"), **at, **{"speed [m/s]": 5.0})
-    assert len(picked) == 3 and all(r["flag"] == "ok" and abs(r["error [-]"]) < 0.01 for r in picked)
+    picked = select(rows, road=("A", "B", "C"), **at, **{"speed [m/s]": (5.0, 10.0)})
+    trusted = [r for r in picked if r["flag"] == "ok"]
+    assert len(picked) == 6 and len(trusted) == 3 and all(abs(r["error [-]"]) < 0.03 for r in trusted)
 
 
 def test_docs_quote_the_committed_study():

@@ -25,7 +25,8 @@ def test_peak_uncertainty_factor_closed_forms():
     i1, i2 = 1 / 24 - 1 / (4 * np.pi**2), 1 / 32 - 1 / (4 * np.pi**2) + 1 / (64 * np.pi**2)
     hann = 0.5 * np.sqrt(0.25 * i2 / (2 * 0.375 * i1**2))
     assert peak_uncertainty_factor() == pytest.approx(hann, rel=1e-6)
-    assert PEAK_KAPPA > hann  # the half-sine envelope spends part of the record at low amplitude
+    # the half-sine envelope spends part of the record at low amplitude: 2.01 (docs/driveby.md)
+    assert PEAK_KAPPA > hann and PEAK_KAPPA == pytest.approx(2.01, abs=0.005)
 
 
 def test_frequency_uncertainty_matches_a_monte_carlo_of_the_peak_picking():
@@ -120,3 +121,27 @@ def test_blind_at_the_design_frequency():
     (high,) = _blind([Identification(10.6, 10.0)], lag, [10.0])
     (low,) = _blind([Identification(2.6, 10.0)], lag, [2.52])
     assert high.flags == ("blind",) and low.trusted
+
+
+def test_committed_study_smooth_road_numbers():
+    # the numbers docs/driveby.md quotes from the committed study's smooth road up to 5 m/s
+    # (mode 1, alone; scenarios.driveby.summary.smooth_bounds), and the split's upward bias at 10 m/s
+    from pathlib import Path
+
+    from scenarios.driveby.report import read_csv
+    from scenarios.driveby.summary import select, smooth_bounds
+
+    rows = read_csv(Path(__file__).resolve().parents[1] / "docs" / "driveby" / "driveby.csv")
+    single = ("body", "contact", "residual")
+    for bridge in ("paper", "girder_30_30"):  # the worst single-pass answer of each method: 12-24 %
+        worst = [w for (sig, met), (w, *_) in smooth_bounds(rows, bridge).items() if met != "peak-average"]
+        found = [w for w in worst if np.isfinite(w)]  # SSI-COV finds none on some
+        assert len(found) >= 4 and 0.12 < min(found) and max(found) < 0.245
+    peak = [b for br in ("beam", "beam40") for (sig, met), (*_, b) in smooth_bounds(rows, br).items()
+            if met == "peak" and sig in single]  # fmt: skip
+    assert 0.0065 < min(peak) and max(peak) < 0.0125  # 0.7-1.2 %
+    fdd = [smooth_bounds(rows, br)[("contact", "fdd")][3] for br in ("beam", "beam40")]
+    assert 0.0145 < min(fdd) and max(fdd) < 0.0225  # 1.5-2.2 %
+    fast = select(rows, bridge="beam", road="smooth", mode=1, traffic=False, method="peak", signal=single[1:])
+    errors = [r["error [-]"] for r in fast if r["speed [m/s]"] == 10.0]
+    assert 0.01 <= min(errors) and max(errors) <= 0.025  # 1-2.5 % high at 10 m/s
