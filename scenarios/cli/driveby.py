@@ -52,7 +52,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resolution", type=float, default=d.resolution,
                    help=f"frequency resolution every record must allow [Hz] (default: {d.resolution:g})")  # fmt: skip
     p.add_argument("--tolerance", type=float, default=d.tolerance,
-                   help="the error you accept, a share of the frequency: results whose error budget or passes' "
+                   help="the error you accept, a share of the frequency [-]: results whose error budget or passes' "
                    f"disagreement exceed it are flagged (default: {d.tolerance:g})")  # fmt: skip
     p.add_argument("--short", action="store_true",
                    help="a quick grid: the beam and the paper bridge (or only --bridge-file, --bridges given none), "
