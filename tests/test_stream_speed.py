@@ -92,7 +92,7 @@ def test_the_compiled_table_kernels_give_the_library_numbers(crossing, stream): 
     elevation and slope (on knots, between them, at the grid's ends, a wheel's steady run and
     points in no order) and the force channels' sparse product on a plate and a beam deck."""
     from bridge_ffrf.deck import DeckInterpolator
-    from scenarios.crossing.forces import _force_tables, _load_columns, _wheel_matrix
+    from scenarios.crossing.forces import _force_tables, _wheel_matrix
     from scenarios.engines.table_kernels import TABLE_KERNELS as K
 
     rng = np.random.default_rng(2)
@@ -108,7 +108,7 @@ def test_the_compiled_table_kernels_give_the_library_numbers(crossing, stream): 
         specs, modal, static, residual, lookup = _force_tables(bridge, tuple(scenario.forces), scenario.force_method)
         for influence in (residual, static):
             sparse = _wheel_matrix(theirs, lookup, len(influence)) @ influence
-            assert np.array_equal(K.wheel_columns(_load_columns(theirs, lookup), theirs.weights, influence), sparse)
+            assert np.array_equal(K.wheel_columns(theirs, lookup, influence), sparse)
     road = crossing.road.without_bumps()  # with bumps the library's own code runs
     assert crossing.road.bumps and K.road_surface(crossing.road, road.x[:5], "left")[0].shape == (5,)
     lo, hi = road.x_range
@@ -118,3 +118,9 @@ def test_the_compiled_table_kernels_give_the_library_numbers(crossing, stream): 
     for track in road.paths:
         z, dz = K.road_surface(road, x, track)
         assert np.array_equal(z, road.elevation(x, track)) and np.array_equal(dz, road.slope(x, track))
+    tracks = (road.paths * 4)[: x.shape[1]]  # every column its own path, in one call
+    z, dz = K.road_tables(road, x, tracks)
+    for j, track in enumerate(tracks):
+        assert np.array_equal(z[:, j], road.elevation(x[:, j], track)) and np.array_equal(
+            dz[:, j], road.slope(x[:, j], track)
+        )

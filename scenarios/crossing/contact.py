@@ -98,14 +98,13 @@ class ContactTables:
         phi = dphi = None
         if modal_rows:
             phi, dphi = (g.reshape(shape) for g in rows.modal(self.modal.mode_shapes))
-        r = np.zeros((nt, nw))
-        dr = np.zeros((nt, nw))
-        for track in dict.fromkeys(w.track):  # the wheels on one path read it in one call
-            on = [j for j in range(nw) if w.track[j] == track]
-            if self.kernels is None:
+        if self.kernels is not None:  # every wheel in one call
+            r, dr = self.kernels.road_tables(self.road, x, w.track)
+        else:
+            r, dr = np.zeros((nt, nw)), np.zeros((nt, nw))
+            for track in dict.fromkeys(w.track):  # the wheels on one path read it in one call
+                on = [j for j in range(nw) if w.track[j] == track]
                 r[:, on], dr[:, on] = self.road.surface(x[:, on], track)
-            else:
-                r[:, on], dr[:, on] = self.kernels.road_surface(self.road, x[:, on], track)
         mu = phix = lrows = None
         if w.varying_speed:
             lrows = self.shared(

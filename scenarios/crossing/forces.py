@@ -169,7 +169,7 @@ def _at_points(rows, lookup: np.ndarray, influence: np.ndarray, kernels=None) ->
     """``influence`` (n_load, k) at the rows' points, (n_points, k): the sparse product of their
     weights on the load DOFs, or the same sums compiled (``kernels.wheel_columns``)."""
     if kernels is not None:
-        out = kernels.wheel_columns(_load_columns(rows, lookup), rows.weights, influence)
+        out = kernels.wheel_columns(rows, lookup, influence)
         if out is not None:
             return out
     return _wheel_matrix(rows, lookup, len(influence)) @ influence

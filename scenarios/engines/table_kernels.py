@@ -47,12 +47,13 @@ def _plate_rows(xs, ys, grid, x, y, nodes, w, dw):
 
 
 @njit(cache=True)
-def _surface(knots, c, x, z, dz):
-    """Elevation and slope of a spline (``knots``, coefficients ``c`` (4, n - 1)) at x (n_t, k),
-    clipped; each column's interval found from the one before (a wheel moves on steadily)."""
+def _surface(knots, c, path, x, z, dz):
+    """Elevation and slope at x (n_t, n_w), clipped, of the spline of knots ``knots`` and
+    coefficients ``c[path[col]]`` (4, n - 1) for each column; each column's interval found from the
+    one before (a wheel moves on steadily)."""
     lo, hi, n = knots[0], knots[knots.shape[0] - 1], knots.shape[0]
     for col in range(x.shape[1]):
-        i = -1
+        i, k = -1, path[col]
         for p in range(x.shape[0]):
             xc = min(max(x[p, col], lo), hi)
             if i < 0:
@@ -63,42 +64,48 @@ def _surface(knots, c, x, z, dz):
                 i -= 1
             s = xc - knots[i]
             s2 = s * s
-            z[p, col] = ((c[3, i] * 1.0) * 1.0 + (c[2, i] * s) * 1.0 + (c[1, i] * s2) * 1.0) + (
-                c[0, i] * (s2 * s)
-            ) * 1.0
-            dz[p, col] = ((c[2, i] * 1.0) * 1.0 + (c[1, i] * s) * 2.0) + (c[0, i] * s2) * 3.0
+            c0, c1, c2, c3 = c[k, 0, i], c[k, 1, i], c[k, 2, i], c[k, 3, i]
+            z[p, col] = (((c3 * 1.0) * 1.0 + (c2 * s) * 1.0) + (c1 * s2) * 1.0) + (c0 * (s2 * s)) * 1.0
+            dz[p, col] = ((c2 * 1.0) * 1.0 + (c1 * s) * 2.0) + (c0 * s2) * 3.0
 
 
 @njit(cache=True)
-def _wheel_columns(cols, weights, influence, out):
-    """out[p] = sum over the point's entries of weight * influence[col], from zero and in the order
-    of their columns, the entries of zero weight left out (the sparse product's sums); False
-    (``out`` unfinished) where a point has two entries on one column."""
-    k = cols.shape[1]
-    order = np.empty(k, np.int64)
-    for p in range(cols.shape[0]):
+def _wheel_columns(nodes, dofs, weights, lookup, influence, out):
+    """out[p] = sum over the point's entries of weight * influence[load DOF], from zero and in the
+    order of their load DOFs (``lookup[node, dof]``), the entries of zero weight left out (the sparse
+    product's sums); 1 where a point has two entries on one load DOF (``out`` unfinished), 2 where
+    an entry of nonzero weight has none (-1 in ``lookup``), else 0."""
+    k = nodes.shape[1]
+    order, cols = np.empty(k, np.int64), np.empty(k, np.int64)
+    for p in range(nodes.shape[0]):
         m = 0
-        for e in range(k):  # insertion sort of the used entries by column
+        for e in range(k):  # insertion sort of the used entries by load DOF
             if weights[p, e] != 0.0:
+                col = lookup[nodes[p, e], dofs[p, e]]
+                if col < 0:
+                    return 2
                 a = m
-                while a > 0 and cols[p, order[a - 1]] >= cols[p, e]:
-                    if cols[p, order[a - 1]] == cols[p, e]:
-                        return False
-                    order[a] = order[a - 1]
+                while a > 0 and cols[a - 1] >= col:
+                    if cols[a - 1] == col:
+                        return 1
+                    order[a], cols[a] = order[a - 1], cols[a - 1]
                     a -= 1
-                order[a] = e
+                order[a], cols[a] = e, col
                 m += 1
         for a in range(m):
-            w, row = weights[p, order[a]], cols[p, order[a]]
+            w, row = weights[p, order[a]], cols[a]
             for j in range(influence.shape[1]):
                 out[p, j] += w * influence[row, j]
-    return True
+    return 0
 
 
 class TableKernels:
     """``deck_rows(deck, x, y)`` and ``road_surface(road, x, track)``: compiled where the deck is a
     plate and the road has no bumps, the library's own code otherwise (the same numbers); and
     ``wheel_columns``, the force channels' sparse product at the wheels."""
+
+    def __init__(self) -> None:
+        self._stacked: dict = {}  # (id(road), paths) -> (road, its paths' spline coefficients)
 
     def deck_rows(self, deck, x: np.ndarray, y: np.ndarray) -> DeckRows:
         if deck.kind != "plate":
@@ -110,21 +117,43 @@ class TableKernels:
         return DeckRows(nodes, np.full((n, 4), 2, np.int64), w, dw)
 
     def road_surface(self, road, x: np.ndarray, track: str) -> tuple[np.ndarray, np.ndarray]:
-        if road.bumps:
-            return road.surface(x, track)
-        spline = road.spline(x, track)  # checks x and the track as Road.surface does
-        points = np.ascontiguousarray(np.asarray(x, dtype=float).reshape(len(x), -1))
-        z, dz = np.empty_like(points), np.empty_like(points)
-        _surface(spline.x, np.ascontiguousarray(spline.c, dtype=float), points, z, dz)
+        """``road.surface(x, track)``."""
+        points = np.asarray(x, dtype=float).reshape(np.shape(x)[0] if np.ndim(x) else 1, -1)
+        z, dz = self.road_tables(road, points, (track,) * points.shape[1])
         return z.reshape(np.shape(x)), dz.reshape(np.shape(x))
 
-    def wheel_columns(self, cols: np.ndarray, weights: np.ndarray, influence: np.ndarray) -> np.ndarray:
-        """The sparse product ``W @ influence`` of the rows' weights on their load DOFs ``cols``
-        (``scenarios.crossing.forces``), point by point (n_points, n_columns); None where a point
-        has two entries on one DOF (none on a plate or beam deck: the sparse product then)."""
-        cols, weights = np.ascontiguousarray(cols, dtype=np.int64), np.ascontiguousarray(weights, dtype=float)
-        out = np.zeros((len(cols), influence.shape[1]))
-        return out if _wheel_columns(cols, weights, np.ascontiguousarray(influence, dtype=float), out) else None
+    def road_tables(self, road, x: np.ndarray, tracks) -> tuple[np.ndarray, np.ndarray]:
+        """Elevation and slope (n_t, n_w) of each column of x (n_t, n_w) [m] on its path ``tracks``
+        (``Road.surface`` column by column, in one pass)."""
+        x = np.ascontiguousarray(x, dtype=float)
+        if road.bumps:
+            z, dz = np.zeros_like(x), np.zeros_like(x)
+            for j, track in enumerate(tracks):
+                z[:, j], dz[:, j] = road.surface(x[:, j], track)
+            return z, dz
+        names = tuple(dict.fromkeys(tracks))
+        splines = [road.spline(x[:, [j for j, t in enumerate(tracks) if t == name]], name) for name in names]
+        key = (id(road), names)  # the paths' coefficients, stacked once per road (the last two kept)
+        if key not in self._stacked:
+            coefficients = np.ascontiguousarray(np.stack([s.c for s in splines]), dtype=float)
+            self._stacked = {**dict(list(self._stacked.items())[-1:]), key: (road, coefficients)}
+        path = np.array([names.index(t) for t in tracks], dtype=np.int64)
+        z, dz = np.empty_like(x), np.empty_like(x)
+        _surface(np.ascontiguousarray(splines[0].x, dtype=float), self._stacked[key][1], path, x, z, dz)
+        return z, dz
+
+    def wheel_columns(self, rows, lookup: np.ndarray, influence: np.ndarray) -> np.ndarray | None:
+        """The sparse product ``W @ influence`` of the rows' weights on their load DOFs
+        (``lookup[node, dof]``; ``scenarios.crossing.forces``), point by point (n_points, n_columns);
+        None where a point has two entries on one DOF (none on a plate or beam deck: the sparse
+        product then). ``RuntimeError`` where an entry of nonzero weight has no load DOF."""
+        c = np.ascontiguousarray
+        out = np.zeros((len(rows.nodes), influence.shape[1]))
+        arrays = (c(rows.nodes, dtype=np.int64), c(rows.dofs, dtype=np.int64), c(rows.weights, dtype=float))
+        status = _wheel_columns(*arrays, c(lookup, dtype=np.int64), c(influence, dtype=float), out)
+        if status == 2:
+            raise RuntimeError("a wheel loads a DOF without static element forces (internal error)")
+        return out if status == 0 else None
 
 
 #: The kernels the compiled engine hands to ``prepare``.
