@@ -105,7 +105,7 @@ class TableKernels:
     ``wheel_columns``, the force channels' sparse product at the wheels."""
 
     def __init__(self) -> None:
-        self._stacked: dict = {}  # (id(road), paths) -> (road, its paths' spline coefficients)
+        self._stacked: dict = {}  # the last road, its knots and its paths' spline coefficients
 
     def deck_rows(self, deck, x: np.ndarray, y: np.ndarray) -> DeckRows:
         if deck.kind != "plate":
@@ -131,15 +131,19 @@ class TableKernels:
             for j, track in enumerate(tracks):
                 z[:, j], dz[:, j] = road.surface(x[:, j], track)
             return z, dz
-        names = tuple(dict.fromkeys(tracks))
-        splines = [road.spline(x[:, [j for j, t in enumerate(tracks) if t == name]], name) for name in names]
-        key = (id(road), names)  # the paths' coefficients, stacked once per road (the last two kept)
-        if key not in self._stacked:
-            coefficients = np.ascontiguousarray(np.stack([s.c for s in splines]), dtype=float)
-            self._stacked = {**dict(list(self._stacked.items())[-1:]), key: (road, coefficients)}
-        path = np.array([names.index(t) for t in tracks], dtype=np.int64)
+        names = list(dict.fromkeys(tracks))  # x and each path checked as Road.surface checks them
+        road.spline(x, names[0])
+        for name in names[1:]:
+            road.spline(x[:1, :1], name)
+        if self._stacked.get("road") is not road:  # every path's coefficients, stacked once per road
+            splines = [road.spline(x[:1, :1], name) for name in road.paths]
+            if not all(np.array_equal(s.x, splines[0].x) for s in splines):  # not a Road's: one grid
+                raise ValueError("road_tables: the road's paths have different grids")
+            self._stacked = {"road": road, "knots": np.ascontiguousarray(splines[0].x, dtype=float),
+                             "c": np.ascontiguousarray(np.stack([s.c for s in splines]), dtype=float)}  # fmt: skip
+        path = np.array([road.paths.index(t) for t in tracks], dtype=np.int64)
         z, dz = np.empty_like(x), np.empty_like(x)
-        _surface(np.ascontiguousarray(splines[0].x, dtype=float), self._stacked[key][1], path, x, z, dz)
+        _surface(self._stacked["knots"], self._stacked["c"], path, x, z, dz)
         return z, dz
 
     def wheel_columns(self, rows, lookup: np.ndarray, influence: np.ndarray) -> np.ndarray | None:
