@@ -165,7 +165,7 @@ QUOTES = [
         '`"fatigue-fast"` runs {} stream seconds, `"fatigue"` {} and the full stream {}; a year of two-lane '
         "traffic on the 2 cores, two workers at the fast rate, projects to about {} hours: the 550 stream seconds per "
         "wall second per core of a year in 8 hours are not reached (a factor {} short). Its wall time is {} of the "
-        "full stream's in that run (ratio {}; the wall ratio on the loaded machine is below the CPU ratio of {})",
+        "full stream's in that run (ratio {}; per CPU second the ratio is {})",
         _year_speed,
     ),
     Quote(
