@@ -43,7 +43,8 @@ def test_the_lift_off_at_the_bumps_is_one_line_and_each_case_its_own_time(short_
         r"\d+ wheels?, first at [\d.]+ s, airborne at most [\d.]+ % of a run", lines[0]
     ) and len(lines[0]) < 250
     cases = [line for line in STUDY_PROGRESS if line.startswith("[")]
-    assert len(cases) == 8 and all(re.match(r"\[\d/8\] \S+ seed 0 in \d+\.\d s: OVL Node11 [\d.]+ dB", c) for c in cases)
+    case_line = r"\[\d/8\] \S+ seed 0 in \d+\.\d s: OVL Node11 [\d.]+ dB"
+    assert len(cases) == 8 and all(re.match(case_line, c) for c in cases)
 
 
 def test_a_lift_off_without_bumps_is_warned_naming_its_case():
@@ -151,8 +152,7 @@ def test_samples_give_mean_and_spread(tmp_path):
     import dataclasses
 
     settings = dataclasses.replace(SHORT, samples=2, duration=1.2)
-    summary = run_study(tmp_path, settings, save_results=False, progress=lambda *_: None)
-    s = summary["ELASTO-WO-B"]
+    s = compute_study(settings, progress=lambda *_: None).summary["ELASTO-WO-B"]  # the tables: run_study's tests
     assert s["samples"] == 2 and s["ovl_Node74_std"] > 0  # two roughness samples differ
     assert np.isfinite(s["rms_dyn_A1_G1_std"])
 
