@@ -111,6 +111,9 @@ def test_a_killed_run_resumes_and_counts_each_chunk_once(stream, tmp_path):
         assert filecmp.cmp(tmp_path / "whole" / name, tmp_path / "killed" / name, shallow=False), name
     with pytest.raises(ValueError, match="chunks of another run"):
         run_chunks(stream, tmp_path / "killed", minutes=0.5, progress=None)
+    fewer = stream.with_(channels=(CHANNEL, "span1_mid.acceleration", "span1_mid.moment"))  # as a fatigue grade
+    with pytest.raises(ValueError, match=r"chunks of another run \(channels differ"):
+        run_chunks(fewer, tmp_path / "killed", minutes=1.0, progress=None)
 
 
 def test_memory_is_that_of_the_largest_chunk(stream, tmp_path):

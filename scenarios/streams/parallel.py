@@ -67,8 +67,9 @@ def run_chunks(
     out = Path(out)
     spans = chunk_spans(run, minutes)
     folder = out / "chunks"
+    channels = None if run.channels is None else list(run.channels)  # chunks of other channels never merge
     _manifest(folder, {"fingerprint": fingerprint, "chunk_minutes": float(minutes), "chunks": len(spans),
-                       "start_s": run.start, "duration_s": run.duration})  # fmt: skip
+                       "start_s": run.start, "duration_s": run.duration, "channels": channels})  # fmt: skip
     todo = [k for k in range(len(spans)) if not chunk_path(folder, k).is_file()]
     say = progress or (lambda text: None)
     say(f"traffic: {len(spans)} chunks of {minutes:g} min, {len(spans) - len(todo)} already in {folder}, "
