@@ -223,8 +223,8 @@ def test_bad_input_names_the_field(make, error, match):
 def test_plate_girder_checks_its_plates():
     with pytest.raises(TypeError, match=r"PlateGirder\.web must be a \(size, thickness\) pair"):
         PlateGirder(web=2.2, top_flange=(0.45, 0.025), bottom_flange=(0.55, 0.035))
-    with pytest.raises(ValueError, match=r"top_flange: thickness 0\.5 m must be less"):
-        PlateGirder(web=(2.2, 0.014), top_flange=(0.45, 0.5), bottom_flange=(0.55, 0.035))
+    with pytest.raises(ValueError, match=r"top_flange: thickness 0\.22 m must be less"):
+        PlateGirder(web=(2.2, 0.014), top_flange=(0.2, 0.22), bottom_flange=(0.55, 0.035))
     assert GIRDER.depth == pytest.approx(2.26)
 
 

@@ -274,6 +274,25 @@ def test_a_deck_thickness_in_millimetres_is_refused_where_it_is_given():
         Deck(width=12.0, thickness=0.25, end_thickness=300, end_length=2.0)
 
 
+def test_other_lengths_of_the_bridge_in_millimetres_are_refused_where_they_are_given():
+    # found by a newcomer: plates in mm ended in a message about damping modes, a deck width in
+    # mm ran silently for minutes, spans in mm in ARPACK's "no convergence"
+    from bridge_ffrf import Deck, PlateGirder, girder_bridge
+
+    with pytest.raises(ValueError, match=r"PlateGirder\.web\[0\] = 2200 m is more than 10 m .*\(2\.2 for 2200 mm\)"):
+        PlateGirder(web=(2200, 14), top_flange=(0.5, 0.03), bottom_flange=(0.6, 0.04))
+    with pytest.raises(ValueError, match=r"PlateGirder\.bottom_flange\[1\] = 0\.4 m is more than 0\.25 m"):
+        PlateGirder(web=(2.2, 0.014), top_flange=(0.5, 0.03), bottom_flange=(0.6, 0.4))
+    with pytest.raises(ValueError, match=r"Deck\.width = 12000 m is more than 100 m .*\(12 for 12000 mm\)"):
+        Deck(width=12000, thickness=0.25)
+    with pytest.raises(ValueError, match=r"Deck\.lane_width = 3500 m is more than 10 m"):
+        Deck(width=12.0, thickness=0.25, lane_width=3500)
+    with pytest.raises(
+        ValueError, match=r"girder_bridge\.spans\[1\] = 50000\.0 m is more than 1000 m .*\(50 for 50000 mm\)"
+    ):
+        girder_bridge([40.0, 50000, 40.0], Deck(width=12.0, thickness=0.25), None)
+
+
 def test_a_truck_speed_meant_as_km_h_is_warned():
     truck = paper_truck()
     with pytest.warns(SpeedWarning, match=r"'truck': speed 40 m/s is 144 km/h, faster than a 20 t vehicle drives "
@@ -311,7 +330,10 @@ def test_the_road_too_short_hint_names_the_road_given(beam, road, hint):
 
 def test_no_two_track_warning_on_a_smooth_road():
     wide = reduce_bridge(beam_bridge([20.0], 1e10, 1e4, 10, width=10.0), n_modes=3, cache=False)
-    apart = [VehiclePass(CAR, 15.0, lateral_position=-2.0, name="a"), VehiclePass(CAR, 15.0, lateral_position=2.0, name="b")]
+    apart = [
+        VehiclePass(CAR, 15.0, lateral_position=-2.0, name="a"),
+        VehiclePass(CAR, 15.0, lateral_position=2.0, name="b"),
+    ]
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         prepare(scenario(wide, passes=apart), "linear")  # no roughness: nothing the vehicles could wrongly share

@@ -50,6 +50,8 @@ PIN_BEARINGS = Bearings()
 NO_ADDED_MASS = AddedMass()
 DEFAULT_MESH = Mesh()
 OWNER = "girder_bridge"
+#: [m] the longest span taken: spans in millimetres are refused where they are given.
+MAX_SPAN = 1000.0
 
 
 def _section(material: str, props: SectionProperties) -> BeamSection:
@@ -119,6 +121,8 @@ def girder_bridge(
     spans = validation.numbers_(OWNER, "spans", spans, low=0.0, low_open=True, unit="m")
     if not spans:
         raise ValueError(f"{OWNER}.spans must name at least one span")
+    for k, span in enumerate(spans):  # a span in millimetres is refused here, not by the eigensolver
+        validation.metres(OWNER, f"spans[{k}]", span, most=MAX_SPAN, reason="girder bridges span some 300 m at most")
     _check_parts(deck, girders, cross_beams, support_cross_beam, barriers, bearings, added_mass, support_blocks, mesh)
     spacing = _girder_spacing(deck.width, girders)
     per_span = mesh.per_span(len(spans))

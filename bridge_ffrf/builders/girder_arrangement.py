@@ -24,6 +24,9 @@ CONCRETE = Material(3.1e10, 1.0 / 6.0, 2500.0)
 #: is 0.22 m): 2 m is far above any, and a slab given in millimetres reads 100 or more.
 MAX_DECK_THICKNESS = 2.0
 DECK_REASON = "a deck slab on girders is a few tenths of a metre thick"
+#: [m] the widest deck and lane taken: a width in millimetres is refused where it is given.
+MAX_DECK_WIDTH, MAX_LANE_WIDTH = 100.0, 10.0
+WIDTH_REASONS = ("the widest road bridges carry some 60 m of deck", "a traffic lane is some 3 to 4 m wide")
 
 
 def _is(owner: str, field: str, value, kind, what: str):
@@ -64,7 +67,8 @@ class Deck:
     lane_width: float = 3.5
 
     def __post_init__(self) -> None:
-        validation.positive("Deck", "width", self.width, "m")
+        validation.metres("Deck", "width", self.width, most=MAX_DECK_WIDTH, reason=WIDTH_REASONS[0])
+        validation.metres("Deck", "lane_width", self.lane_width, most=MAX_LANE_WIDTH, reason=WIDTH_REASONS[1])
         for field in ("thickness", "end_thickness"):
             if getattr(self, field) is not None:
                 t = validation.metres("Deck", field, getattr(self, field), most=MAX_DECK_THICKNESS, reason=DECK_REASON)
@@ -78,7 +82,6 @@ class Deck:
                 )
         validation.nonnegative("Deck", "haunch", self.haunch, "m")
         _is("Deck", "concrete", self.concrete, Material, "a Material")
-        validation.positive("Deck", "lane_width", self.lane_width, "m")
 
     @property
     def thickness_at_ends(self) -> float:

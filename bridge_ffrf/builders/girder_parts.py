@@ -9,12 +9,24 @@ from dataclasses import dataclass
 from .. import validation
 from ..fe.sections import SectionProperties, i_section
 
+#: [m] the largest plate size (a web's height, a flange's width) and plate thickness taken: a
+#: plate girder given in millimetres is refused where it is given.
+MAX_PLATE_SIZE, MAX_PLATE_THICKNESS = 10.0, 0.25
+PLATE_REASONS = ("a plate girder's web and flanges are a few metres at most",
+                 "steel plates of bridge girders are at most some 0.15 m thick")  # fmt: skip
+
 
 def _plate(owner: str, name: str, value) -> tuple[float, float]:
-    """A (width or height, thickness) pair [m], both > 0."""
+    """A (width or height, thickness) pair [m], both > 0 and at most ``MAX_PLATE_SIZE``,
+    ``MAX_PLATE_THICKNESS``."""
     if not isinstance(value, (tuple, list)) or len(value) != 2:
         raise TypeError(f"{owner}.{name} must be a (size, thickness) pair [m], got {value!r}")
-    size, thickness = (validation.positive(owner, f"{name}[{i}]", v, "m") for i, v in enumerate(value))
+    size, thickness = (
+        validation.metres(owner, f"{name}[{i}]", v, most=most, reason=reason)
+        for i, (v, most, reason) in enumerate(
+            zip(value, (MAX_PLATE_SIZE, MAX_PLATE_THICKNESS), PLATE_REASONS, strict=True)
+        )
+    )
     if thickness >= size:
         raise ValueError(f"{owner}.{name}: thickness {thickness!r} m must be less than the plate's size {size!r} m")
     return float(size), float(thickness)
