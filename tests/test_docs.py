@@ -137,6 +137,7 @@ def check_command(words: list[str]) -> None:
         for a in args:
             if a.endswith(".py"):
                 assert (ROOT / a).exists(), f"{shlex.join(words)}: no file {a}"
+        _check_speeds(words, args)
     elif words[:4] == ["python", "-m", "pip", "install"]:
         for w in words[4:]:
             m = re.fullmatch(r"\.\[([\w,-]+)\]", w)
@@ -154,6 +155,22 @@ def check_command(words: list[str]) -> None:
         raise AssertionError(f"unknown command in a ```bash block: {shlex.join(words)} (show output as ```text)")
 
 
+def _check_speeds(words: list[str], args: list[str]) -> None:
+    """A speed the command would refuse after parsing (a bare ``--speed 60`` or ``--set
+    speed=20``: vbi asks for the unit) fails here, as it fails the reader who copies it."""
+    from scenarios.cli.common import parse_speed
+
+    for k, a in enumerate(args):
+        given = args[k + 1] if a == "--speed" and k + 1 < len(args) else None
+        if a == "--set" and k + 1 < len(args) and args[k + 1].startswith("speed="):
+            given = args[k + 1].split("=", 1)[1]
+        if given is not None:
+            try:
+                parse_speed(given, a)
+            except ValueError as exc:
+                raise AssertionError(f"{shlex.join(words)}: {exc}") from exc
+
+
 @pytest.mark.parametrize("block", SHELL, ids=[b.id for b in SHELL])
 def test_shell_block_is_a_valid_command(block: Block):
     commands = _commands(block.code)
@@ -163,7 +180,8 @@ def test_shell_block_is_a_valid_command(block: Block):
 
 
 def test_the_command_checker_refuses_what_does_not_exist():
-    for bad in (["vbi", "papers"], ["vbi", "paper", "--sample", "3"], ["vbi", "run", "examples/none.py"]):
+    bare_speeds = (["vbi", "paper", "--speed", "60"], ["vbi", "run", "examples/paper_crossing.py", "--set", "speed=20"])
+    for bad in (["vbi", "papers"], ["vbi", "paper", "--sample", "3"], ["vbi", "run", "examples/none.py"], *bare_speeds):
         with pytest.raises(AssertionError):
             check_command(bad)
     with pytest.raises(AssertionError):
