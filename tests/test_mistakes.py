@@ -296,7 +296,8 @@ def test_other_lengths_of_the_bridge_in_millimetres_are_refused_where_they_are_g
 def test_a_truck_speed_meant_as_km_h_is_warned():
     truck = paper_truck()
     with pytest.warns(SpeedWarning, match=r"'truck': speed 40 m/s is 144 km/h, faster than a 20 t vehicle drives "
-                      r"\(above 120 km/h for vehicles over 3\.5 t.*for 40 km/h give speed=11\.11"):  # fmt: skip
+                      r"\(above 120 km/h for vehicles over 3\.5 t.*for 40 km/h give speed=11\.11 "
+                      r"\(on the command line: 40km/h\)"):  # fmt: skip
         VehiclePass(truck, 40.0, name="truck")
     with warnings.catch_warnings():
         warnings.simplefilter("error")

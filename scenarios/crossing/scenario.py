@@ -352,7 +352,7 @@ def _warn_speed(p: VehiclePass) -> None:
         return
     v.warn(
         f"VehiclePass {p.name!r}: speed {top:g} m/s is {3.6 * top:.4g} km/h, {why}; speeds are in m/s: for "
-        f"{top:g} km/h give speed={top / 3.6:.4g}",
+        f"{top:g} km/h give speed={top / 3.6:.4g} (on the command line: {top:g}km/h)",
         SpeedWarning,
     )
 
