@@ -184,7 +184,7 @@ def markdown(rows, settings, graded: dict, aims: dict, command: str, seconds: fl
     lines = [
         "# Bridge weigh-in-motion: the accuracy study",
         "",
-        f"Made by `{command}` in {seconds:.0f} s. Method, sources and caveats: [docs/bwim.md](../bwim.md).",
+        f"Made by `{command}` in {seconds:.0f} s. Method, sources and caveats: the project's `docs/bwim.md`.",
         "",
         f"{len(rows)} trucks weighed. Smooth-road crawl passes ({aims['crawl_smooth_n']}): largest gross-weight error "
         f"{100 * aims['crawl_smooth_max_gvw_error']:.3f} %, largest axle error "
