@@ -1,6 +1,11 @@
 """The paper's truck at 100 km/h over the elastomeric WO bridge, one roughness sample.
 
 Run: ``vbi run examples/paper_crossing.py`` (writes vbi-output/paper_crossing.npz).
+
+A scenario composed by hand, with the first 120 modes: the paper study keeps every mode up to
+102.65 Hz (``StudySettings.cutoff_hz``: 205 modes on this bridge), so this crossing's levels are not the
+study's ELASTO-WO-B row. That row's own scenario is
+``scenarios.paper.scenario("ELASTO-WO-B", StudySettings(), seed=0)``.
 """
 
 from bridge_ffrf import reduce_bridge
