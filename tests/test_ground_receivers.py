@@ -113,7 +113,11 @@ def test_rigid_supports_sum_the_bearing_reactions_of_a_line():
     class Bridge:
         bearing_names = ("A1_G1", "A1_G2", "P1_G1")
 
-    result = {"A1_G1.reaction": np.array([1.0, 2.0]), "A1_G2.reaction": np.array([3.0, 5.0]), "P1_G1.reaction": np.ones(2)}
+    result = {
+        "A1_G1.reaction": np.array([1.0, 2.0]),
+        "A1_G2.reaction": np.array([3.0, 5.0]),
+        "P1_G1.reaction": np.ones(2),
+    }
     forces = bearing_line_forces(result, Bridge())
     assert set(forces) == {"A1", "P1"} and np.array_equal(forces["A1"], [4.0, 7.0])
 
@@ -128,8 +132,10 @@ def test_soil_files(tmp_path):
     soil = read_soil(csv)
     assert isinstance(soil, LayeredSoil) and len(soil.layers) == 2 and soil.halfspace.shear_wave_speed == 350.0
     js = tmp_path / "stiff.json"
-    js.write_text('{"name": "stiff", "layers": [{"thickness": null, "shear_wave_speed": 300, "density": 2000, '
-                  '"poisson": 0.3, "damping": 0.02}]}')
+    js.write_text(
+        '{"name": "stiff", "layers": [{"thickness": null, "shear_wave_speed": 300, "density": 2000, '
+        '"poisson": 0.3, "damping": 0.02}]}'
+    )
     assert read_soil(js) == HalfSpace(300.0, 2000.0, 0.3, 0.02, name="stiff")
     bad = tmp_path / "bad.csv"
     bad.write_text("thickness,shear_wave_speed,density,damping\n,150,1800,0.03\n")
@@ -209,8 +215,35 @@ def test_vbi_ground_short_writes_its_table_and_figures(tmp_path):
     assert main(["ground", "--short", "--out", str(tmp_path)]) == 0
     rows = (tmp_path / "ground.csv").read_text().splitlines()
     assert len(rows) == 1 + len(CASES) * 2 * len(DISTANCES)
-    for name in ("ground.md", "ground.json", "ground_levels_soft.png", "ground_force_spectra.png", "ground_ranking.png"):
+    for name in (
+        "ground.md",
+        "ground.json",
+        "ground_levels_soft.png",
+        "ground_force_spectra.png",
+        "ground_ranking.png",
+    ):
         assert (tmp_path / name).is_file()
+
+
+def test_the_limit_line_says_how_many_readings_are_over_the_limit_and_the_worst():
+    """`vbi ground` prints it and ground.md states it (a newcomer saw 65.6-66.4 dB against 65 dB
+    with nothing flagged but a column of ground.csv)."""
+    from types import SimpleNamespace
+
+    from scenarios.paper.ground_report import limit_line
+
+    def study(*levels):
+        rows = [{"case": f"C{k}", "soil": "soft", "distance_m": 8.0, "L10_dB": x, "margin_dB": 65.0 - x}
+                for k, x in enumerate(levels)]  # fmt: skip
+        return SimpleNamespace(settings=SimpleNamespace(limit="jp-zone1-day"), rows=rows)
+
+    assert limit_line(study(64.0, 66.4, 65.6)) == (
+        "L10 over the jp-zone1-day limit (65 dB) at 2 of 3 readings; the worst: C1 on soft soil at 8 m, L10 66.4 dB, "
+        "1.40 dB over (every margin in ground.csv)"
+    )
+    assert limit_line(study(60.0, 63.5)).startswith(
+        "every L10 is under the jp-zone1-day limit (65 dB); the least margin: C1 on soft soil at 8 m, L10 63.5 dB"
+    )
 
 
 def test_footing_sites_and_forces_come_from_a_bridge_on_footings():
@@ -223,7 +256,9 @@ def test_footing_sites_and_forces_come_from_a_bridge_on_footings():
 
     block = SimpleNamespace(centre=(53.0, 0.0), length=8.0, width=13.0, radius=None)
     disk = SimpleNamespace(centre=(0.0, 1.0), length=None, width=None, radius=2.5)
-    bridge = SimpleNamespace(name="b", footings={"P1": SimpleNamespace(footing=block), "A1": SimpleNamespace(footing=disk)})
+    bridge = SimpleNamespace(
+        name="b", footings={"P1": SimpleNamespace(footing=block), "A1": SimpleNamespace(footing=disk)}
+    )
     sites = footing_sites(bridge)
     assert sites["P1"] == FootingSite("P1", 53.0, 0.0, 8.0, 13.0) and sites["A1"].half_width == 2.5
     forces = footing_channel_forces({"P1.footing_force": [1.0, 2.0]}, ["P1"])

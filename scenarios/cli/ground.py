@@ -62,7 +62,7 @@ def soils(names) -> tuple:
 def run(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from ..paper.ground_report import write_ground
+    from ..paper.ground_report import limit_line, write_ground
     from ..paper.ground_study import SHORT, GroundSettings, compute_ground
 
     base = SHORT if args.short else GroundSettings()
@@ -75,5 +75,6 @@ def run(args: argparse.Namespace) -> int:
     )
     study = compute_ground(settings)
     files = write_ground(args.out, study, typed(args))
+    print(limit_line(study))
     print(f"wrote {len(files)} files into {args.out} ({study.elapsed:.0f} s)")
     return 0

@@ -9,6 +9,8 @@ import json
 from dataclasses import asdict
 from pathlib import Path
 
+import numpy as np
+
 from bridge_ffrf.files import write_text_atomic
 
 from ..ground import get_limit
@@ -96,6 +98,28 @@ def _level_table(study: GroundStudy, soil: str) -> list[str]:
     return lines
 
 
+def _sentence(text: str) -> str:
+    return text[:1].upper() + text[1:]
+
+
+def limit_line(study: GroundStudy) -> str:
+    """One line on the L10 readings [dB] over the study's limit: how many, and the worst (its
+    case, soil, distance and margin), or the smallest margin when none is over."""
+    limit = get_limit(study.settings.limit)
+    rows = [r for r in study.rows if np.isfinite(r["margin_dB"])]
+    if not rows:
+        return f"no L10 reading to hold against the {limit.name} limit ({limit.value:g} dB)"
+    worst = min(rows, key=lambda r: r["margin_dB"])
+    where = f"{worst['case']} on {worst['soil']} soil at {worst['distance_m']:g} m, L10 {worst['L10_dB']:.1f} dB"
+    over = [r for r in rows if r["margin_dB"] < 0.0]
+    if not over:
+        return f"every L10 is under the {limit.name} limit ({limit.value:g} dB); the least margin: {where}"
+    return (
+        f"L10 over the {limit.name} limit ({limit.value:g} dB) at {len(over)} of {len(rows)} readings; the worst: "
+        f"{where}, {-worst['margin_dB']:.2f} dB over (every margin in ground.csv)"
+    )
+
+
 def write_report(out: Path, study: GroundStudy, figures: list[str], command: str) -> Path:
     """ground.md: what was run, the assumptions, a table per soil, the rankings and the figures."""
     limit = get_limit(study.settings.limit)
@@ -113,7 +137,7 @@ def write_report(out: Path, study: GroundStudy, figures: list[str], command: str
         *_supports_lines(study),
         f"- Receivers at pier P1 (x = {RECEIVER_X:g} m), on the truck's side, at the distances from the bridge axis "
         f"below; the road boundary is taken at {ROAD_BOUNDARY:g} m.",
-        f"- Limit: {limit.name}, L10 ≤ {limit.value:g} dB ({limit.source}).",
+        f"- Limit: {limit.name}, L10 ≤ {limit.value:g} dB ({limit.source}). **{_sentence(limit_line(study))}.**",
         "- L10 of one passage is over the crossing record; a stream's L10 over an hour comes from `vbi traffic`.",
         "",
         "## Soils",
