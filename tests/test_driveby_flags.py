@@ -50,9 +50,10 @@ def test_frequency_uncertainty_matches_a_monte_carlo_of_the_peak_picking():
 
 def test_imprecise_fires_where_the_noise_moves_the_peak_beyond_the_tolerance():
     # wrong case: a weak mode in a 4 s record, over 400 seeds; some answers are more than 5 % off,
-    # and among the unflagged ones at most 5 % are (the budget is a 95 % bound; measured 2.4 %,
-    # with 38 % flagged). Right case: the same mode four times stronger, every answer within
-    # 5 % (measured 2 % at worst), no flag.
+    # and among the unflagged ones at most 5 % are (the budget is a 95 % bound; measured 3.3 %,
+    # with 77 % flagged, all of them by "snr", the outlier test of scenarios.driveby.outliers).
+    # Right case: the same mode four times stronger, every answer within 5 % (measured 2 % at
+    # worst), no flag.
     rng = np.random.default_rng(5)
     t = np.arange(0, 4.0, 1 / FS)
     mode = np.sin(np.pi * t / 4.0) * np.cos(2 * np.pi * 2.0 * t)

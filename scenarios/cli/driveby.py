@@ -54,6 +54,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tolerance", type=float, default=d.tolerance,
                    help="the error you accept, a share of the frequency [-]: results whose error budget or passes' "
                    f"disagreement exceed it are flagged (default: {d.tolerance:g})")  # fmt: skip
+    p.add_argument("--outlier-level", type=float, default=d.outlier_level,
+                   help="the probability you accept that a peak is noise, not the mode [-]: weaker peaks are "
+                   f"flagged snr (default: {d.outlier_level:g})")  # fmt: skip
     p.add_argument("--short", action="store_true",
                    help="a quick grid: the beam and the paper bridge (or only --bridge-file, --bridges given none), "
                    "smooth and A roads, 2 and 10 m/s, two passes, two-axle car, no traffic, no damage study "
@@ -64,7 +67,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 OPTIONS = {"bridges": "--bridges", "bridge_files": "--bridge-file", "speeds": "--speeds", "roads": "--roads",
            "samples": "--samples", "passes": "--passes", "traffic": "--no-traffic", "sensors": "--sensors",
            "step_size": "--step", "noise_psd": "--noise-psd", "resolution": "--resolution",
-           "tolerance": "--tolerance"}  # fmt: skip
+           "tolerance": "--tolerance", "outlier_level": "--outlier-level"}  # fmt: skip
 
 
 def settings_of(args: argparse.Namespace):
@@ -77,7 +80,7 @@ def settings_of(args: argparse.Namespace):
             speeds=tuple(parse_speed(x, "--speeds") for x in args.speeds), roads=tuple(args.roads),
             samples=args.samples, passes=args.passes, traffic=(False,) if args.no_traffic else (False, True),
             sensors=tuple(args.sensors), step_size=args.step, noise_psd=args.noise_psd, resolution=args.resolution,
-            tolerance=args.tolerance,
+            tolerance=args.tolerance, outlier_level=args.outlier_level,
         )  # fmt: skip
     if args.short:
         settings = settings.with_(**{**SHORT, "bridges": SHORT["bridges"] if args.bridges else ()})

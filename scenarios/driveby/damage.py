@@ -16,9 +16,19 @@ drops of modes 2 and 1 thus depends on where the stretch is, not on how large th
 centre is the one whose predicted ratio is nearest the measured one. A symmetric beam cannot
 tell x from L - x: the position is given as the distance from the nearer support.
 
-Detection: a drop counts as detected when both states' identifications are unflagged and the
-drop exceeds twice the spread (max - min) of the sound state's passes relative to its frequency
-(``detected``); the smallest detectable loss per road class is the smallest of ``LOSSES`` that is.
+Detection: a drop counts as detected when both states' identifications are unflagged, the drop
+is known well enough (``drop_flag``) and the drop exceeds twice the spread (max - min) of the
+sound state's passes relative to its frequency; the smallest detectable loss per road class is
+the smallest of ``LOSSES`` that is.
+
+The drop's own uncertainty. The frequencies' 5 % tolerance of the study's flags is far looser
+than drops of 1-8 %, so a drop carries its own standard uncertainty: the two identified
+frequencies' (``uncertainty``: the noise about each peak, independent between the states)
+combined, u_drop = sqrt(u_sound^2 + u_damaged^2) / f_sound (ISO/IEC Guide 98-3, GUM, 5.1.2). The
+moving sensor's split bias (``split``) is the same in both states (same vehicle, speed and mode
+shape) and cancels in the drop. A drop is flagged ``"drop uncertain"`` where its 95 % bound
+``COVERAGE`` u_drop is more than ``DROP_TOLERANCE`` of the drop it claims (or the drop is not
+positive): such a drop could be mostly noise, and is not detected.
 """
 
 from __future__ import annotations
@@ -29,6 +39,7 @@ from bridge_ffrf import reduce_bridge
 
 from .bridges import BEAMS, beam_model, from_modal
 from .identify import search_bands
+from .quality import COVERAGE
 from .runs import group_rows
 from .study import group_passes
 
@@ -38,10 +49,23 @@ LOSSES = (0.05, 0.1, 0.2, 0.3)
 SPEED = 5.0  # [m/s] nominal (2 m/s, with and without traffic, came out worse: docs/driveby.md)
 TRAFFIC = False
 SIGNAL, METHOD = "residual", "peak-average"
+#: The largest accepted 95 % bound of a drop, a share of the drop [-] (the issue's damage target:
+#: the drop within 25 % of the true drop).
+DROP_TOLERANCE = 0.25
 DAMAGE_COLUMNS = (
     "road", "loss", "mode", "f_sound [Hz]", "f_damaged [Hz]", "drop_true [-]", "drop_identified [-]",
-    "spread [-]", "flag", "detected", "x_true [m]", "x_identified [m]",
+    "drop_uncertainty [-]", "spread [-]", "flag", "detected", "x_true [m]", "x_identified [m]",
 )  # fmt: skip
+
+
+def drop_flag(f_sound: float, u_sound: float, f_damaged: float, u_damaged: float, tolerance=DROP_TOLERANCE):
+    """(drop [-], its standard uncertainty [-], flagged) of two identified frequencies [Hz] and
+    their standard uncertainties [Hz] (module docstring: flagged where ``COVERAGE`` times the
+    uncertainty exceeds ``tolerance`` of the drop, or the drop is not positive; a NaN
+    uncertainty is not known, so flagged)."""
+    drop = (f_sound - f_damaged) / f_sound
+    u = float(np.hypot(u_sound, u_damaged) / f_sound)
+    return drop, u, not (drop > 0 and np.isfinite(u) and COVERAGE * u <= tolerance * drop)
 
 
 def energy_share(n: int, centre: float, length: float, span: float = SPAN) -> float:
@@ -69,7 +93,8 @@ def _state(model, road_name, settings):
     road = make_road(road_name, 0, bridge, SPEED * 0.9)
     passes = group_passes(bridge, road, 0, SPEED, TRAFFIC, "two_axle_car", settings)
     bands = search_bands(bridge.true_hz, settings.band_width)
-    rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves, settings.tolerance)
+    rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves, settings.tolerance,
+                      settings.outlier_level)  # fmt: skip
     return rows, bridge.true_hz
 
 
@@ -90,13 +115,16 @@ def run_damage(settings, roads=("smooth", "A", "B", "C"), losses=LOSSES, progres
             for mode in (1, 2):
                 s, spread = _pick(sound_rows, mode)
                 d, _ = _pick(rows, mode)
-                drop = (s["f_identified [Hz]"] - d["f_identified [Hz]"]) / s["f_identified [Hz]"]
-                flag = "ok" if s["flag"] == d["flag"] == "ok" else f"sound {s['flag']}, damaged {d['flag']}"
+                drop, u, uncertain = drop_flag(s["f_identified [Hz]"], s["uncertainty [Hz]"],
+                                               d["f_identified [Hz]"], d["uncertainty [Hz]"])  # fmt: skip
+                parts = [] if s["flag"] == d["flag"] == "ok" else [f"sound {s['flag']}, damaged {d['flag']}"]
+                flag = "; ".join(parts + (["drop uncertain"] if uncertain else [])) or "ok"
                 drops.append(drop)
                 found.append({"road": road, "loss": loss, "mode": mode, "f_sound [Hz]": float(sound_hz[mode - 1]),
                               "f_damaged [Hz]": float(damaged_hz[mode - 1]),
                               "drop_true [-]": float(1 - damaged_hz[mode - 1] / sound_hz[mode - 1]),
-                              "drop_identified [-]": drop, "spread [-]": spread, "flag": flag,
+                              "drop_identified [-]": drop, "drop_uncertainty [-]": u, "spread [-]": spread,
+                              "flag": flag,
                               "detected": flag == "ok" and drop > 2 * spread})  # fmt: skip
             x = locate(*drops, ZONE[1] - ZONE[0])
             for r in found:

@@ -30,6 +30,7 @@ from scipy import signal as sps
 from bridge_ffrf import validation as v
 
 from .identify import DEFAULT_GRID, amplitude_spectrum, check_duration, fdd_spectrum, pick_peak
+from .outliers import DEFAULT_OUTLIER_LEVEL
 from .quality import (
     DEFAULT_TOLERANCE,
     Identification,
@@ -144,6 +145,7 @@ def identify_flagged(
     warn: bool = True,
     splits=None,
     tolerance: float = DEFAULT_TOLERANCE,
+    outlier_level: float = DEFAULT_OUTLIER_LEVEL,
 ) -> list[Identification]:
     """Flagged frequencies [Hz] of each band by ``method`` (a key of ``METHODS``).
 
@@ -167,6 +169,8 @@ def identify_flagged(
         Per band, the mode's driving split v / (2 L_k) [Hz] (flag ``"split"``).
     tolerance : float
         The error the user accepts, a share of the frequency [-] (flags ``"imprecise"``, ``"split"``).
+    outlier_level : float
+        The largest accepted probability that the band's peak is noise [-] (flag ``"snr"``, ``outliers``).
     """
     v.choice("identify_flagged", "method", method, tuple(m for m in METHODS if m != "peak-average"))
     x = np.asarray(signals, float)
@@ -182,7 +186,7 @@ def identify_flagged(
     out = []
     splits = [0.0] * len(bands) if splits is None else list(splits)
     for band, (f_id, edge), split in zip(bands, picks, splits, strict=True):
-        snr, flags = peak_flags(f, a, band, f_id, edge, rf)
+        snr, flags = peak_flags(f, a, band, f_id, edge, rf, outlier_level)
         ident = Identification(f_id, snr, flags, frequency_uncertainty(snr, 1.0 / rf))
         share = _road_share(m.spectrum, road, fs, bands, f_id, value_at(f, a, f_id) if np.isfinite(f_id) else 0.0)
         bias = (
@@ -215,13 +219,14 @@ def average_spectrum(signals, fs: float, bands, grid: float = DEFAULT_GRID):
 
 def identify_average(
     signals, fs: float, bands, vehicle_hz=(), roads=None, warn: bool = True, splits=None,
-    tolerance: float = DEFAULT_TOLERANCE,
+    tolerance: float = DEFAULT_TOLERANCE, outlier_level: float = DEFAULT_OUTLIER_LEVEL,
 ) -> list[Identification]:  # fmt: skip
     """Flagged frequencies [Hz] of each band from the passes' averaged spectrum ("peak-average").
 
     ``signals``: the passes' records ((n_k,) arrays, same ``fs``); ``roads``: their road-only parts,
     optional; ``splits``: per band, the largest driving split of the passes [Hz] (as
-    ``identify_flagged``); ``tolerance`` the error the user accepts [-]. The flag ``"spread"`` is
+    ``identify_flagged``); ``tolerance`` the error the user accepts [-] and ``outlier_level`` the
+    outlier probability [-] (as ``identify_flagged``). The flag ``"spread"`` is
     added where the passes' own peaks span more than that (``quality.spread_flags``). The
     uncertainty is that of the shortest pass.
     """
@@ -236,7 +241,7 @@ def identify_average(
     out = []
     for k, band in enumerate(bands):
         f_id, edge = _pick(f, a, band)
-        snr, flags = peak_flags(f, a, band, f_id, edge, rf)
+        snr, flags = peak_flags(f, a, band, f_id, edge, rf, outlier_level)
         share = None
         if road_avg is not None and np.isfinite(f_id):
             share = value_at(f, road_avg, f_id) / value_at(f, a, f_id)

@@ -34,9 +34,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Smallest peak-to-background ratio of a trusted peak [-] (ours: the largest of some ten
-#: independent bins of a random (Rayleigh) spectrum stands about 2.5 times above their median).
-SNR_MIN = 3.0
+from .outliers import DEFAULT_OUTLIER_LEVEL, snr_threshold
+
+#: Least half-width of the background about the peak, in resolutions 1 / T [-] (ours: the peak's
+#: neighbourhood; 12 / T fixes the median of white noise better, but lets road and vehicle lines
+#: into it: on the study's passes it left 4 silent wrong answers on beam40, class A; docs/driveby.md).
+BACKGROUND = 4
 #: Share of the amplitude the road alone may explain before the peak is the road's [-] (ours).
 ROAD_SHARE = 0.5
 #: Smallest residual gain 2 abs(sin(pi f tau)) of a trusted residual [-] (ours: below it the
@@ -88,17 +91,21 @@ def value_at(frequency, amplitude, f: float) -> float:
     return float(np.interp(f, frequency, amplitude))
 
 
-def peak_flags(frequency, amplitude, band, f_id: float, at_edge: bool, resolution: float):
+def peak_flags(
+    frequency, amplitude, band, f_id: float, at_edge: bool, resolution: float, level: float = DEFAULT_OUTLIER_LEVEL
+):
     """(peak-to-background ratio, flags "none", "edge", "snr") of ``f_id`` in ``band`` of a
-    spectrum (module docstring); ``resolution`` 1 / T [Hz]."""
+    spectrum (module docstring); ``resolution`` 1 / T [Hz]; ``level`` the accepted outlier
+    probability [-] (``outliers``)."""
     if not np.isfinite(f_id):
         return float("nan"), ("none",)
     f, a = np.asarray(frequency), np.asarray(amplitude)
-    lo, hi = min(band[0], f_id - 4 * resolution), max(band[1], f_id + 4 * resolution)
+    lo, hi = min(band[0], f_id - BACKGROUND * resolution), max(band[1], f_id + BACKGROUND * resolution)
     inside = (f >= lo) & (f <= hi) & (np.abs(f - f_id) > 2 * resolution)
     floor = float(np.median(a[inside])) if inside.any() else 0.0
     snr = value_at(f, a, f_id) / floor if floor > 0 else float("inf")
-    flags = (("edge",) if at_edge else ()) + (("snr",) if snr < SNR_MIN else ())
+    low = snr < snr_threshold((band[1] - band[0]) / resolution, level)
+    flags = (("edge",) if at_edge else ()) + (("snr",) if low else ())
     return snr, flags
 
 

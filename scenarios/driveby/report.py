@@ -13,6 +13,7 @@ from bridge_ffrf.files import write_text_atomic
 
 from . import summary as s
 from .damage import DAMAGE_COLUMNS, SPAN, ZONE, smallest_detectable
+from .quality import COVERAGE
 from .study import COLUMNS, ROADS
 
 FLOATS = ("speed [m/s]", "f_true [Hz]", "f_identified [Hz]", "error [-]", "uncertainty [Hz]")
@@ -121,7 +122,7 @@ def smooth_lines(rows, bridges) -> list[str]:
 
 
 DAMAGE_HEAD = (
-    "| road | loss | mode | true drop [%] | identified drop [%] | within 25 % | flag | detected "
+    "| road | loss | mode | true drop [%] | identified drop [%] | its 95 % bound [%] | within 25 % | flag | detected "
     "| x true [m] | x identified [m] | within L/8 |"
 )
 
@@ -130,12 +131,13 @@ def damage_lines(damage) -> list[str]:
     """The damage table and the smallest detectable loss per road."""
     if not damage:
         return []
-    lines = [DAMAGE_HEAD, "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [DAMAGE_HEAD, "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in damage:
         true, found = r["drop_true [-]"], r["drop_identified [-]"]
         x_ok = abs(r["x_identified [m]"] - r["x_true [m]"]) <= SPAN / 8
         lines.append(
             f"| {r['road']} | {r['loss']:g} | {r['mode']} | {100 * true:.2f} | {100 * found:.2f} "
+            f"| {100 * COVERAGE * r.get('drop_uncertainty [-]', float('nan')):.2f} "
             f"| {_yes(abs(found - true) <= 0.25 * true)} | {r['flag']} | {_yes(r['detected'])} "
             f"| {r['x_true [m]']:.4g} | {r['x_identified [m]']:.4g} | {_yes(x_ok)} |"
         )

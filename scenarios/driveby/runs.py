@@ -20,6 +20,7 @@ import numpy as np
 from .contact import contact_accelerations, road_accelerations, vehicle_response
 from .identify import check_duration
 from .methods import identify_average, identify_flagged
+from .outliers import DEFAULT_OUTLIER_LEVEL
 from .quality import BLIND_MIN, DEFAULT_TOLERANCE, spread_flags
 from .residual import blind_factor, contact_residual, pairs_on_track
 
@@ -82,11 +83,18 @@ def _blind(idents, lag, design_hz):
 
 
 def group_rows(
-    passes: list[PassSignals], bands, true_hz, resolution: float, half_waves=None, tolerance=DEFAULT_TOLERANCE
+    passes: list[PassSignals],
+    bands,
+    true_hz,
+    resolution: float,
+    half_waves=None,
+    tolerance=DEFAULT_TOLERANCE,
+    outlier_level=DEFAULT_OUTLIER_LEVEL,
 ) -> list[dict]:
     """Rows (pass, signal, method, mode, f_true, f_identified, error, flag, uncertainty) of a group;
     ``half_waves`` [m]: each mode's half-wave length on the path (the ``"split"`` flag; None: none);
-    ``tolerance`` [-]: the error the user accepts (``quality``)."""
+    ``tolerance`` [-]: the error the user accepts (``quality``); ``outlier_level`` [-]: the accepted
+    probability that a peak is noise (``outliers``)."""
     rows = []
     first = passes[0]
 
@@ -104,7 +112,7 @@ def group_rows(
             for p in passes:
                 x, road = p.signals[signal]
                 found = identify_flagged(x, p.fs, bands, method, p.vehicle_hz, road, resolution, False,
-                                         splits(p.speed), tolerance)  # fmt: skip
+                                         splits(p.speed), tolerance, outlier_level)  # fmt: skip
                 per_pass.append(_blind(found, p.lag, true_hz) if signal == "residual" else found)
             for k in range(len(bands)):
                 spread = spread_flags([found[k] for found in per_pass], tolerance)
@@ -116,7 +124,8 @@ def group_rows(
             xs = [p.signals[signal][0][:, 0] for p in passes]
             roads = [p.signals[signal][1][:, 0] for p in passes]
             fastest = max(p.speed for p in passes)
-            found = identify_average(xs, first.fs, bands, first.vehicle_hz, roads, False, splits(fastest), tolerance)
+            found = identify_average(xs, first.fs, bands, first.vehicle_hz, roads, False, splits(fastest), tolerance,
+                                     outlier_level)  # fmt: skip
             found = _blind(found, first.lag, true_hz) if signal == "residual" else found
             rows += [_row("all", signal, "peak-average", k, ident, true_hz[k]) for k, ident in enumerate(found)]
     return rows

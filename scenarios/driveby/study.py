@@ -22,6 +22,7 @@ from ..crossing.scenario import DEFAULT_APPROACH_TIME
 from .bridges import PAPER_MODES, STUDY_BRIDGES, study_bridge, user_bridge
 from .contact import DEFAULT_F_MAX
 from .identify import search_bands
+from .outliers import DEFAULT_OUTLIER_LEVEL
 from .passes import crossing, make_road, road_under_tyres, run_pass
 from .quality import DEFAULT_TOLERANCE
 from .runs import group_rows, pass_signals
@@ -73,6 +74,9 @@ class DriveBySettings:
     tolerance : float
         The error the user accepts, a share of the frequency [-] (the flags ``"imprecise"``,
         ``"split"`` and ``"spread"``, ``quality``).
+    outlier_level : float
+        The largest accepted probability that a peak is noise, not the mode [-] (the flag
+        ``"snr"``, ``outliers``).
     """
 
     bridges: tuple[str, ...] = BRIDGES
@@ -90,6 +94,7 @@ class DriveBySettings:
     f_max: float = DEFAULT_F_MAX
     paper_modes: int = PAPER_MODES
     tolerance: float = DEFAULT_TOLERANCE
+    outlier_level: float = DEFAULT_OUTLIER_LEVEL
 
     def __post_init__(self) -> None:
         for name, valid in (("bridges", BRIDGES), ("roads", ROADS), ("sensors", tuple(SENSOR_VEHICLES))):
@@ -114,6 +119,8 @@ class DriveBySettings:
         v.positive("DriveBySettings", "f_max", self.f_max, "Hz")
         v.integer("DriveBySettings", "paper_modes", self.paper_modes, low=4)
         v.number("DriveBySettings", "tolerance", self.tolerance, low=0.0, high=1.0, low_open=True, high_open=True)
+        v.number("DriveBySettings", "outlier_level", self.outlier_level, low=0.0, high=0.5, low_open=True,
+                 high_open=True)  # fmt: skip
 
     def with_(self, **changes) -> DriveBySettings:
         return dataclasses.replace(self, **changes)
@@ -164,7 +171,7 @@ def run_study(settings: DriveBySettings, progress=None) -> list[dict]:
                             common = {"bridge": bridge.name, "speed [m/s]": speed, "road": road, "sample": sample,
                                       "traffic": traffic, "sensor": sensor}  # fmt: skip
                             found = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves,
-                                               settings.tolerance)  # fmt: skip
+                                               settings.tolerance, settings.outlier_level)  # fmt: skip
                             rows += [{**common, **r} for r in found]
                             if progress is not None:
                                 progress(f"{bridge.name} {road} {sample} {speed:g} m/s traffic {traffic} {sensor}")
