@@ -171,6 +171,7 @@ def test_too_short_record_says_the_needed_duration():
         (lambda: DriveBySettings(passes=0), r"DriveBySettings\.passes"),
         (lambda: DriveBySettings(sensors=("bus",)), r"DriveBySettings\.sensors"),
         (lambda: DriveBySettings(tolerance=0.0), r"DriveBySettings\.tolerance must be > 0"),
+        (lambda: DriveBySettings(outlier_level=0.5), r"DriveBySettings\.outlier_level must be < 0\.5"),
         (lambda: identify(np.zeros(100), 100.0, [(1.0, 2.0)], method="ssi"), r"identify\.method"),
     ],
 )
@@ -211,11 +212,11 @@ def test_committed_study_residual_beats_the_single_contact_point_on_rough_roads(
         contact = np.mean(scored(select(rows, signal="contact", method="peak", **on)) <= 0.05)
         assert residual > contact, (bridge, residual, contact)
     # docs/driveby.md: the beam alone at 5 and 10 m/s, classes A-C, the residual's averaged
-    # spectrum is unflagged on three of the six groups, and within 3 % there
+    # spectrum is unflagged on two of the six groups, and within 3 % there
     at = {"bridge": "beam", "traffic": False, "mode": 1, "signal": "residual", "method": "peak-average"}
     picked = select(rows, road=("A", "B", "C"), **at, **{"speed [m/s]": (5.0, 10.0)})
     trusted = [r for r in picked if r["flag"] == "ok"]
-    assert len(picked) == 6 and len(trusted) == 3 and all(abs(r["error [-]"]) < 0.03 for r in trusted)
+    assert len(picked) == 6 and len(trusted) == 2 and all(abs(r["error [-]"]) < 0.03 for r in trusted)
 
 
 def test_docs_quote_the_committed_study():

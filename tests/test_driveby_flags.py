@@ -140,9 +140,9 @@ def test_committed_study_smooth_road_numbers():
         assert len(found) >= 4 and 0.12 < min(found) and max(found) < 0.245
     peak = [b for br in ("beam", "beam40") for (sig, met), (*_, b) in smooth_bounds(rows, br).items()
             if met == "peak" and sig in single]  # fmt: skip
-    assert 0.0065 < min(peak) and max(peak) < 0.0125  # 0.7-1.2 %
+    assert 0.006 < min(peak) and max(peak) < 0.0105  # 0.6-1.0 %
     fdd = [smooth_bounds(rows, br)[("contact", "fdd")][3] for br in ("beam", "beam40")]
-    assert 0.0145 < min(fdd) and max(fdd) < 0.0225  # 1.5-2.2 %
+    assert 0.014 < min(fdd) and max(fdd) < 0.0225  # 1.4-2.2 %
     fast = select(rows, bridge="beam", road="smooth", mode=1, traffic=False, method="peak", signal=single[1:])
     errors = [r["error [-]"] for r in fast if r["speed [m/s]"] == 10.0]
     assert 0.01 <= min(errors) and max(errors) <= 0.025  # 1-2.5 % high at 10 m/s

@@ -27,12 +27,15 @@ lower confidence bound at level ``level`` of rho from the measured X (the noncen
 tail, P(X >= x | rho_L) = level). The peak is flagged ``"snr"`` when P_out(rho_L, M) > ``level``.
 An unflagged answer is then an outlier with probability at most about 2 ``level`` (rho_L above
 the truth, or an outlier at the true rho). Equivalently the measured peak-to-median ratio must
-exceed ``snr_threshold(M, level)``: 5.3 for M = 4 and 6.5 for M = 100 at 1 %
+exceed ``snr_threshold(M, level)``: 5.4 for M = 1, 5.9 for M = 4 and 6.8 for M = 100 at 1 %
 (tests/test_driveby_outliers.py). The measured ratio is the peak over the background's median,
 and the median of an exponential power is ln 2 times its mean, so X = ln 2 snr^2.
 
 Averaged spectra (FDD's Welch segments, the passes' average) have more degrees of freedom and
-lighter noise tails; the 2-degree model over-states their outlier probability (flags more).
+lighter noise tails; the 2-degree model over-states their outlier probability (flags more). Not
+modelled: the background's median is itself estimated from a few bins, and the picked peak is
+the largest value of a zero-padded grid, not one bin; both raise the measured ratio of a weak
+mode, which is why the guarantee is on the share of all answers, not of the unflagged ones.
 """
 
 from __future__ import annotations

@@ -6,9 +6,11 @@ uncertainty [Hz]. The flags that weigh precision compare it with the error the u
 
 - ``"none"``: no peak or stable pole in the search band at all;
 - ``"edge"``: the largest value of the band is at one of its ends (a slope, not a peak);
-- ``"snr"``: the peak stands less than ``SNR_MIN`` times above the background of the method's
-  spectrum: the median over the band, widened to at least 4 / T either side of the peak, without
-  the peak's own main lobe (+-2 / T of a Hann-windowed record of T seconds);
+- ``"snr"``: the peak does not stand far enough above the background of the method's spectrum
+  (the median over the band, widened to at least ``BACKGROUND`` / T either side of the peak,
+  without the peak's own main lobe, +-2 / T of a Hann-windowed record of T seconds) for the
+  probability that a noise bin of the band exceeds it to be below ``level``, at the weakest mode
+  the peak supports (``outliers.snr_threshold``; Rife & Boorstyn 1974);
 - ``"vehicle"``: within one resolution 1 / T of a natural frequency of the sensor vehicle;
 - ``"road"``: the road alone (the road-only part of the same signal, from a measured profile)
   explains at least ``ROAD_SHARE`` of the amplitude at the identified frequency;

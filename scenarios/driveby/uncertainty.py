@@ -28,7 +28,7 @@ over the median of the spectrum's background (``quality.peak_flags``); the media
 amplitude is sqrt(ln 2) times its RMS, so s = sqrt(ln 2) snr.
 
 The bound is a floor: it holds where the peak stands clear of the noise (above the threshold
-that ``quality.SNR_MIN`` keeps), and it counts only noise, not a shifted line (``"split"``),
+that the ``"snr"`` flag's outlier test keeps, ``outliers``), and it counts only noise, not a shifted line (``"split"``),
 a road line (``"road"``) or the vehicle (``"vehicle"``), which have flags of their own.
 """
 
