@@ -12,7 +12,7 @@ sigma^2, is exponential (chi-square with 2 degrees of freedom over 2), bins 1 / 
 correlated only with their neighbours; a search band of width B holds ``bins`` M = B T of them,
 taken as independent (the correlation makes fewer independent ones: M over-counts, which over-
 states the outlier probability, on the side of flagging). The mode's peak bin, over sigma^2, is
-X = |a + n|^2, 2 X noncentral chi-square with 2 degrees of freedom and noncentrality 2 rho,
+X = abs(a + n)^2, 2 X noncentral chi-square with 2 degrees of freedom and noncentrality 2 rho,
 rho = A^2 / sigma^2 the peak's power signal-to-noise ratio. The probability that one of the M
 noise bins exceeds the peak is
 
