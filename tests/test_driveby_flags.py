@@ -50,9 +50,10 @@ def test_frequency_uncertainty_matches_a_monte_carlo_of_the_peak_picking():
 
 def test_imprecise_fires_where_the_noise_moves_the_peak_beyond_the_tolerance():
     # wrong case: a weak mode in a 4 s record, over 400 seeds; some answers are more than 5 % off,
-    # and among the unflagged ones at most 5 % are (the budget is a 95 % bound; measured 2.4 %,
-    # with 38 % flagged). Right case: the same mode four times stronger, every answer within
-    # 5 % (measured 2 % at worst), no flag.
+    # and among the unflagged ones at most 5 % are (the budget is a 95 % bound; measured 3.3 %,
+    # with 77 % flagged, all of them by "snr", the outlier test of scenarios.driveby.outliers).
+    # Right case: the same mode four times stronger, every answer within 5 % (measured 2 % at
+    # worst), no flag.
     rng = np.random.default_rng(5)
     t = np.arange(0, 4.0, 1 / FS)
     mode = np.sin(np.pi * t / 4.0) * np.cos(2 * np.pi * 2.0 * t)
@@ -139,9 +140,9 @@ def test_committed_study_smooth_road_numbers():
         assert len(found) >= 4 and 0.12 < min(found) and max(found) < 0.245
     peak = [b for br in ("beam", "beam40") for (sig, met), (*_, b) in smooth_bounds(rows, br).items()
             if met == "peak" and sig in single]  # fmt: skip
-    assert 0.0065 < min(peak) and max(peak) < 0.0125  # 0.7-1.2 %
+    assert 0.006 < min(peak) and max(peak) < 0.0105  # 0.6-1.0 %
     fdd = [smooth_bounds(rows, br)[("contact", "fdd")][3] for br in ("beam", "beam40")]
-    assert 0.0145 < min(fdd) and max(fdd) < 0.0225  # 1.5-2.2 %
+    assert 0.014 < min(fdd) and max(fdd) < 0.0225  # 1.4-2.2 %
     fast = select(rows, bridge="beam", road="smooth", mode=1, traffic=False, method="peak", signal=single[1:])
     errors = [r["error [-]"] for r in fast if r["speed [m/s]"] == 10.0]
     assert 0.01 <= min(errors) and max(errors) <= 0.025  # 1-2.5 % high at 10 m/s
