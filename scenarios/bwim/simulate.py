@@ -101,12 +101,13 @@ def measure(site: Site, road, passes, step: float, seed: int = 0) -> tuple[Strai
     detection per pass, in order."""
     from ..engines import run
 
+    read = tuple(f"{p}.{site.quantity}" for p in site.points)  # only these computed (the same numbers)
     scenario = Scenario(bridge=site.bridge, road=road, passes=list(passes), step_size=step, forces=list(site.points),
-                        tail=0.5)  # fmt: skip
+                        tail=0.5, channels=read)  # fmt: skip
     with warnings.catch_warnings():  # vehicles sharing wheel tracks (same lane) and lift-off are meant
         warnings.filterwarnings("ignore", message="the vehicles drive .* apart")
         result = run(scenario, engine="compiled")
-    strains = site.scale * np.column_stack([result[f"{p}.{site.quantity}"] for p in site.points])
+    strains = site.scale * np.column_stack([result[name] for name in read])
     if site.noise > 0:
         strains = strains + site.noise * np.random.default_rng(seed).standard_normal(strains.shape)
     record = StrainRecord(result.time, strains, site.girders, site.sections)
