@@ -105,7 +105,7 @@ def test_a_killed_run_resumes_and_counts_each_chunk_once(stream, tmp_path):
     said = []
     resumed = run_chunks(stream, tmp_path / "killed", minutes=1.0, progress=said.append)
     resumed.write(tmp_path / "killed")
-    assert "2 already in" in said[0] and "1 to run" in said[0]
+    assert said[0].startswith("traffic: 3 chunks of 1 min, 2 already in") and "1 to run" in said[0]
     assert sum("chunk" in s and "done" in s for s in said) == 1
     for name in FILES:
         assert filecmp.cmp(tmp_path / "whole" / name, tmp_path / "killed" / name, shallow=False), name

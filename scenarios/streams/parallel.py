@@ -72,7 +72,8 @@ def run_chunks(
                        "start_s": run.start, "duration_s": run.duration, "channels": channels})  # fmt: skip
     todo = [k for k in range(len(spans)) if not chunk_path(folder, k).is_file()]
     say = progress or (lambda text: None)
-    say(f"traffic: {len(spans)} chunks of {minutes:g} min, {len(spans) - len(todo)} already in {folder}, "
+    sizes = f"{len(spans)} chunks of {minutes:g} min" if len(spans) > 1 else f"1 chunk of {spans[0][1] / 60:.3g} min"
+    say(f"traffic: {sizes}, {len(spans) - len(todo)} already in {folder}, "
         f"{len(todo)} to run")  # fmt: skip
     wall0, kept = _time.perf_counter(), 0
 
