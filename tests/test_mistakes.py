@@ -358,3 +358,29 @@ def test_a_command_line_error_names_the_option_not_the_settings_class(capsys):
     assert main(["paper", "--samples", "0", "--out", "p"]) == 2
     err = capsys.readouterr().err
     assert "--samples must be >= 1, got 0" in err and "StudySettings" not in err
+
+
+def test_a_misspelt_option_gets_the_commands_usage_and_the_nearest_option(capsys):
+    # found by a newcomer: 'vbi paper --sample 0' printed vbi's own usage and no suggestion
+    from scenarios.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["paper", "--sample", "0"])
+    err = capsys.readouterr().err
+    assert "usage: vbi paper" in err and "unrecognized arguments: --sample 0 (did you mean --samples?)" in err
+    with pytest.raises(SystemExit):
+        main(["bwim", "--zzz"])
+    assert capsys.readouterr().err.strip().endswith("vbi bwim: error: unrecognized arguments: --zzz")
+
+
+def test_a_warning_from_the_product_does_not_point_at_its_source(capsys, tmp_path):
+    # found by a newcomer: a drive-by warning named scenarios/cli/driveby.py, line 106
+    from scenarios.cli import PRODUCT_FOLDERS, show_warning
+
+    show = show_warning("vbi driveby")
+    show("not to be trusted", UserWarning, str(PRODUCT_FOLDERS[2] / "cli" / "driveby.py"), 106)
+    mine = tmp_path / "case.py"
+    mine.write_text("x = 1\n")
+    show("speed", UserWarning, str(mine), 1)
+    err = capsys.readouterr().err.splitlines()
+    assert err == ["vbi driveby: warning: not to be trusted", f"vbi driveby: warning: speed ({mine}, line 1)"]

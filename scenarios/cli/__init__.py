@@ -24,6 +24,7 @@ one line ``vbi <command>: warning: ...``.
 from __future__ import annotations
 
 import argparse
+import difflib
 import sys
 import warnings
 from pathlib import Path
@@ -37,6 +38,10 @@ COMMANDS = (
     modes, bridge, forces, driveby, bwim, road, run, integrators, convergence, dlc, sweep, traffic, paper, ground,
 )  # fmt: skip
 
+#: The product's packages: a warning raised in them is not shown with its file and line.
+PRODUCT_FOLDERS = tuple(
+    Path(__file__).resolve().parents[2] / p for p in ("bridge_ffrf", "vehicles", "scenarios", "postproc")
+)
 #: Errors reported in one line (the cause), without a traceback unless ``--debug``.
 REPORTED = (ValueError, TypeError, KeyError, OSError, RuntimeError)
 
@@ -57,7 +62,26 @@ def build_parser() -> argparse.ArgumentParser:
         p = sub.add_parser(command.NAME, allow_abbrev=False, help=command.HELP, description=description)
         command.add_arguments(p)
         p.set_defaults(func=command.run)
+    parser.commands = sub.choices  # name -> its parser: an unknown option is told in the command's own usage
     return parser
+
+
+def parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespace:
+    """``argv`` parsed; an option the command does not know is refused in that command's usage,
+    with the nearest option it has (``vbi paper --sample 3``: did you mean ``--samples``?)."""
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        command = parser.commands[args.command]
+        options = [o for action in command._actions for o in action.option_strings]
+        near = [
+            m
+            for word in extra
+            if word.startswith("-")
+            for m in difflib.get_close_matches(word.split("=")[0], options, 1)
+        ]
+        hint = f" (did you mean {', '.join(dict.fromkeys(near))}?)" if near else ""
+        command.error(f"unrecognized arguments: {' '.join(extra)}{hint}")
+    return args
 
 
 def report_errors(command: str, debug: bool, func, *args) -> int:
@@ -79,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv  # accepted anywhere: vbi --debug run x.py, vbi run x.py --debug
     argv = [a for a in argv if a != "--debug"]
-    args = build_parser().parse_args(argv)
+    args = parse(build_parser(), argv)
     args.argv = argv  # what was typed, for the outputs that name the command that made them
     command = f"vbi {args.command}"
     with warnings.catch_warnings():
@@ -92,7 +116,9 @@ def show_warning(command: str):
     when they come from the user's own file (a scenario or spec file), not from Python's."""
 
     def show(message, category, filename, lineno, file=None, line=None):
-        user = Path(filename).is_file() and not Path(filename).resolve().is_relative_to(Path(sys.prefix).resolve())
+        path = Path(filename).resolve()
+        ours = (Path(sys.prefix).resolve(), *PRODUCT_FOLDERS)  # Python's and the product's own files
+        user = path.is_file() and not any(path.is_relative_to(folder) for folder in ours)
         where = f" ({filename}, line {lineno})" if user else ""
         kind = "" if category is UserWarning else f"{category.__name__}: "
         print(f"{command}: warning: {kind}{message}{where}", file=sys.stderr if file is None else file)
