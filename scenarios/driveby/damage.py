@@ -4,7 +4,8 @@ its identified frequencies and located from the drops of two modes.
 The damage: EI times (1 - loss) over ``ZONE`` (a quarter span, from L/4 to L/2: centre 3L/8 =
 9.375 m of the 25 m beam; ``bridges.damaged_beam``). The drive-by: the two-axle car at
 ``SPEED`` without other traffic, the study's passes over the same road in the sound and in the
-damaged state, mode 1 and 2 by the residual's averaged spectrum (``runs``). The identified drop
+damaged state (the same road, the sensor noise of another survey: ``DAMAGED_SURVEY``), mode 1 and
+2 by the residual's averaged spectrum (``runs``). The identified drop
 of mode n is (f_sound - f_damaged) / f_sound of the identified frequencies, against the true
 drop of the two modal models.
 
@@ -46,6 +47,9 @@ from .study import group_passes
 SPAN = BEAMS["beam"]["span"]
 ZONE = (SPAN / 4, SPAN / 2)
 LOSSES = (0.05, 0.1, 0.2, 0.3)
+#: The noise seeds' sample of the damaged state's survey [-] (the sound state's is 0): a survey on
+#: another day has its own sensor noise, which must not cancel in the drop (``study.noise_seed``).
+DAMAGED_SURVEY = 1
 SPEED = 5.0  # [m/s] nominal (2 m/s, with and without traffic, came out worse: docs/driveby.md)
 TRAFFIC = False
 SIGNAL, METHOD = "residual", "peak-average"
@@ -85,13 +89,14 @@ def locate(drop1: float, drop2: float, length: float, span: float = SPAN) -> flo
     return float(centres[np.argmin(np.abs(np.log(predicted / (drop2 / drop1))))])
 
 
-def _state(model, road_name, settings):
-    """The rows of one state (sound or damaged) and its true frequencies."""
+def _state(model, road_name, settings, survey: int = 0):
+    """The rows of one state (sound or damaged) and its true frequencies; ``survey`` the noise
+    seeds' sample."""
     from .passes import make_road
 
     bridge = from_modal(model.name, reduce_bridge(model, n_modes=6))
     road = make_road(road_name, 0, bridge, SPEED * 0.9)
-    passes = group_passes(bridge, road, 0, SPEED, TRAFFIC, "two_axle_car", settings)
+    passes = group_passes(bridge, road, survey, SPEED, TRAFFIC, "two_axle_car", settings)
     bands = search_bands(bridge.true_hz, settings.band_width)
     rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves, settings.tolerance,
                       settings.outlier_level)  # fmt: skip
@@ -110,7 +115,7 @@ def run_damage(settings, roads=("smooth", "A", "B", "C"), losses=LOSSES, progres
     for road in roads:
         sound_rows, sound_hz = _state(beam_model("beam"), road, settings)
         for loss in losses:
-            rows, damaged_hz = _state(beam_model("beam", loss, ZONE), road, settings)
+            rows, damaged_hz = _state(beam_model("beam", loss, ZONE), road, settings, DAMAGED_SURVEY)
             drops, found = [], []
             for mode in (1, 2):
                 s, spread = _pick(sound_rows, mode)
