@@ -203,9 +203,12 @@ def paper_sizes(root: Path) -> str:
         f"{_mb(s['results_bytes'])} MB are the\n"
         f"  {s['results_files']} `Result` files in `results/` (leave them out with `--no-results`), "
         f"{_mb(s['report_bytes'])} MB the\n"
-        "  self-contained `report.html`, the rest the figures and tables. Other commands write to\n"
-        "  `vbi-output/<command>/` unless given `--out`. (MB = 10^6 bytes, from a fresh run into an empty\n"
-        "  cache: `python benchmarks/paper_sizes.py`, which records them in `docs/paper/sizes.json`.)\n"
+        "  self-contained `report.html`, the rest the figures and tables. Other commands write to "
+        "`vbi-output/<command>/`\n"
+        "  (`vbi run` to `vbi-output/<file>.npz`, `vbi traffic` and `vbi sweep` to `traffic/<spec>/` and "
+        "`sweeps/<name>/`\n"
+        "  in `vbi-output/`) unless given `--out`. (MB = 10^6 bytes, a fresh run, an empty cache: "
+        "`python benchmarks/paper_sizes.py`.)\n"
     )
 
 
