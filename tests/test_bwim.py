@@ -232,14 +232,13 @@ def test_calibration_trucks_without_axles_or_with_mismatched_spacings_are_refuse
 
 @pytest.fixture(scope="module")
 def beam_site():
-    from scenarios.bwim.study import BwimSettings, calibrate, site_road, study_site
+    from scenarios.bwim.study import BwimSettings, calibrated_site, study_site
 
     settings = BwimSettings(bridges=("beam",), noise=0.0, sections="midspan")  # one section: test_bwim_sections
     site, lanes = study_site("beam", settings)
-    road = site_road(site, "smooth", 0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        lines = calibrate(site, road, lanes, settings, 0)
+        road, lines, _ = calibrated_site(site, lanes, "smooth", 0, settings)  # the study's smooth site
     return settings, site, road, lines
 
 

@@ -100,15 +100,14 @@ def test_one_labelled_section_weighs_as_the_unlabelled_record():
 
 @pytest.fixture(scope="module")
 def quarter_site():
-    from scenarios.bwim.study import BwimSettings, calibrate, site_road, study_site
+    from scenarios.bwim.study import BwimSettings, calibrated_site, study_site
 
     settings = BwimSettings(bridges=("beam",), noise=0.2e-6)
     assert settings.sections == "quarter-points"  # the study's default
     site, lanes = study_site("beam", settings)
-    road = site_road(site, "smooth", 0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        lines = calibrate(site, road, lanes, settings, 0)
+        road, lines, _ = calibrated_site(site, lanes, "smooth", 0, settings)  # the study's smooth site
     return settings, site, road, lines
 
 

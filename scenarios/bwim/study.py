@@ -306,11 +306,17 @@ def multiple_presence(site, road, lines, lanes, settings, seed) -> list[dict]:
     return rows
 
 
-def run_site(bridge, site, lanes, road_name, sample, settings, progress) -> list[dict]:
-    """Every row of one site (bridge, road, sample)."""
+def calibrated_site(site, lanes, road_name: str, sample: int, settings) -> tuple:
+    """The site's road (``road_name``, seed ``sample``), its calibrated lines per lane and the
+    seed of the site's noise and traffic: (road, lines, seed)."""
     seed = 1000 * sample + ROADS.index(road_name)
     road = site_road(site, road_name, sample)
-    lines = calibrate(site, road, lanes, settings, seed)
+    return road, calibrate(site, road, lanes, settings, seed), seed
+
+
+def run_site(bridge, site, lanes, road_name, sample, settings, progress) -> list[dict]:
+    """Every row of one site (bridge, road, sample)."""
+    road, lines, seed = calibrated_site(site, lanes, road_name, sample, settings)
     base = {"bridge": bridge, "road": road_name, "sample": sample}
     rows, compared, sections = [], [], []
     for speed in settings.speeds:
