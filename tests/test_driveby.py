@@ -217,7 +217,7 @@ def test_vbi_driveby_short_writes_its_outputs(tmp_path, written_files, capsys):
     rows = read_csv(tmp_path / "driveby.csv")
     assert tuple(rows[0]) == COLUMNS
     assert {r["road"] for r in rows} == {"smooth", "A"} and {r["bridge"] for r in rows} == {"beam", "paper"}
-    assert {r["method"] for r in rows} == {"peak", "fdd", "ssi-cov", "peak-average", "survey"}
+    assert {r["method"] for r in rows} == {"peak", "fdd", "ssi-cov", "peak-average", "survey", "matched"}
     names = ("driveby.md", "spectra_beam.png", "error_beam_alone.png", "spectra_paper.png", "error_paper_alone.png")
     for name in names:
         assert (tmp_path / name).stat().st_size > 0
@@ -252,8 +252,8 @@ def test_docs_quote_the_committed_study():
     rows = committed_rows()
     text = (ROOT / "docs" / "driveby.md").read_text()
     bridges = list(dict.fromkeys(r["bridge"] for r in rows))
-    surveys = [line for line in survey_lines(rows, bridges, 11)[2:] if line.split(" | ")[2] == "2"]  # at 2 m/s
-    assert len(surveys) == 5
+    surveys = [line for line in survey_lines(rows, bridges, 11)[2:] if line.split(" | ")[3] in ("2", "10")]
+    assert len(surveys) == 20  # at 2 and 10 m/s: 4 bridges and the truck, the survey and the matched stack
     for line in target_lines(rows, bridges)[2:] + flag_lines(rows, bridges)[2:] + surveys:
         assert line in text, line
     generated = (ROOT / "docs" / "driveby" / "driveby.md").read_text()

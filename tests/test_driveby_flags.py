@@ -216,12 +216,12 @@ def test_blind_of_an_average_is_its_passes_root_mean_square_gain():
     # 2 m/s (f tau = 4.02) the pass is blind (0.14), at 1.8 and 2.2 m/s it is not (1.99, 1.76);
     # the average of the three keeps the root mean square of their gains, above 0.5: not blind
     from scenarios.driveby.residual import blind_factor
-    from scenarios.driveby.runs import _blind_average
+    from scenarios.driveby.runs import blind_average
 
     lags = [(2.7, v) for v in (2.0, 1.8, 2.2)]
     gains = [blind_factor(2.98, *lag) for lag in lags]
     assert gains[0] < 0.5 < min(gains[1:])
-    (found,) = _blind_average([Identification(2.98, 10.0)], lags, [2.98])
+    (found,) = blind_average([Identification(2.98, 10.0)], lags, [2.98])
     assert np.sqrt(np.mean(np.square(gains))) > 0.5 and found.trusted
-    (alone,) = _blind_average([Identification(2.98, 10.0)], lags[:1], [2.98])
+    (alone,) = blind_average([Identification(2.98, 10.0)], lags[:1], [2.98])
     assert alone.flags == ("blind",)

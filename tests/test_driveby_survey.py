@@ -10,6 +10,7 @@ import pytest
 
 from scenarios.driveby.bridges import study_bridge
 from scenarios.driveby.identify import search_bands
+from scenarios.driveby.matched import MATCHED_METHOD
 from scenarios.driveby.passes import make_road
 from scenarios.driveby.runs import group_rows, vehicle_frequencies
 from scenarios.driveby.sensors import sensor_vehicle
@@ -51,11 +52,11 @@ def test_a_survey_of_the_group_s_passes_is_the_group_s_average(beam):
     found = group_rows(group, search_bands(beam.true_hz), beam.true_hz, settings.resolution, beam.half_waves)
     study = [r for r in found if (r["signal"], r["method"]) == ("residual", "peak-average")]
     passes = survey_passes(beam, survey_road("A", 0, beam, 20.0, 3), 0, 20.0, False, "two_axle_car", settings, 3)
-    mine = survey_rows(passes, beam, settings)
+    mine = survey_rows(passes, beam, settings, matched=False)
     assert [r["method"] for r in mine] == [SURVEY_METHOD] * 2 and [r["mode"] for r in mine] == [1, 2]
     for a, b in zip(mine, study, strict=True):
         assert a["f_identified [Hz]"] == b["f_identified [Hz]"] and a["flag"] == b["flag"]
-    singles = [r for r in survey_rows(passes, beam, settings, singles=True) if r["pass"] != "all"]
+    singles = [r for r in survey_rows(passes, beam, settings, singles=True, matched=False) if r["pass"] != "all"]
     assert sorted({r["pass"] for r in singles}) == [0, 1, 2] and {r["method"] for r in singles} == {"peak"}
 
 
@@ -78,15 +79,18 @@ def test_the_sensor_truck_s_body_and_axle_frequencies():
 
 def test_committed_survey_reproduces(beam):
     # one survey of the committed study run again (its road made as the study makes it, for the
-    # slowest pass of the slowest nominal speed) gives its committed rows (6 significant digits)
+    # slowest pass of the slowest nominal speed) gives its committed rows, the plain survey's and
+    # the matched stack's (6 significant digits)
     from scenarios.driveby.report import read_csv
 
     settings = DriveBySettings()
     rows = read_csv(Path(__file__).resolve().parents[1] / "docs" / "driveby" / "driveby.csv")
-    at = ("beam", "A", 10.0, SURVEY_METHOD)
-    committed = [r for r in rows if (r["bridge"], r["road"], r["speed [m/s]"], r["method"]) == at]
+    at = ("beam", "A", 10.0)
+    committed = [r for r in rows if (r["bridge"], r["road"], r["speed [m/s]"]) == at
+                 and r["method"] in (SURVEY_METHOD, MATCHED_METHOD)]  # fmt: skip
     road = survey_road("A", 0, beam, min(settings.speeds), settings.survey)
     mine = survey_rows(survey_passes(beam, road, 0, 10.0, False, "two_axle_car", settings), beam, settings)
-    assert len(committed) == 2 and [r["mode"] for r in committed] == [1, 2]
+    assert [(r["method"], r["mode"]) for r in committed] == [(m, k) for m in (SURVEY_METHOD, MATCHED_METHOD)
+                                                             for k in (1, 2)]  # fmt: skip
     for a, b in zip(mine, committed, strict=True):
         assert a["flag"] == b["flag"] and a["f_identified [Hz]"] == pytest.approx(b["f_identified [Hz]"], rel=1e-5)

@@ -49,6 +49,7 @@ class StudyBridge:
     sensor_lane: str | None
     traffic_lane: str | None
     half_waves: np.ndarray | None = None  # [m] half-wave length of each bending mode on the sensor's path
+    path_shapes: tuple | None = None  # each bending mode's (x [m] from the deck's start, shape [-]) on the path
 
     @property
     def length(self) -> float:
@@ -69,20 +70,28 @@ def _bending(modal) -> list[int]:
 NODE_SHARE = 0.01
 
 
+def path_shapes(modal, modes, y: float = 0.0, points: int = 801) -> tuple:
+    """Each mode's deflection along the line ``y`` [m] of the deck: (x [m] from the deck's start,
+    (points,), shape [-] scaled to a largest modulus of 1) per mode of ``modes`` (indices)."""
+    from bridge_ffrf.deck import DeckInterpolator
+
+    deck = DeckInterpolator(modal)
+    lo, hi = deck.x_range
+    x = np.linspace(lo, hi, points)
+    w = deck.rows(x, y).modal(modal.mode_shapes[:, :, list(modes)])[0]
+    return tuple((x - lo, col / np.abs(col).max()) for col in w.T)
+
+
 def half_wave_lengths(modal, modes, y: float = 0.0, points: int = 801) -> np.ndarray:
     """[m] the deck length over the number of half-waves of each mode's deflection along the line
     ``y`` [m] (its sign changes plus one, counted where it exceeds ``NODE_SHARE`` of its largest):
     a vehicle at speed v sees mode k's frequency split into f_k -+ v / (2 L_k)
     (``closed_form``, Yang, Lin & Yau 2004, where L_k = L / k on a simply supported span)."""
-    from bridge_ffrf.deck import DeckInterpolator
-
-    deck = DeckInterpolator(modal)
-    lo, hi = deck.x_range
-    w = deck.rows(np.linspace(lo, hi, points), y).modal(modal.mode_shapes[:, :, list(modes)])[0]
     out = []
-    for col in w.T:
+    for x, col in path_shapes(modal, modes, y, points):
+        length = x[-1]
         sign = np.sign(col[np.abs(col) > NODE_SHARE * np.abs(col).max()])
-        out.append((hi - lo) / (1 + np.count_nonzero(np.diff(sign))))
+        out.append(length / (1 + np.count_nonzero(np.diff(sign))))
     return np.array(out)
 
 
@@ -94,7 +103,8 @@ def from_modal(name: str, modal) -> StudyBridge:
     bending = _bending(modal)
     y = modal.lanes[sensor][0] if sensor else 0.0
     true_hz = modal.frequencies_hz[bending]
-    return StudyBridge(name, modal, true_hz, sensor, lanes[-1] if lanes else None, half_wave_lengths(modal, bending, y))
+    return StudyBridge(name, modal, true_hz, sensor, lanes[-1] if lanes else None, half_wave_lengths(modal, bending, y),
+                       path_shapes(modal, bending, y))  # fmt: skip
 
 
 def beam_model(name: str = "beam", loss: float = 0.0, zone: tuple[float, float] = (0.0, 0.0)):

@@ -11,7 +11,11 @@
   (``identify_average``), each pass scaled to unit power in the search bands first so that one
   loud pass does not outweigh the others, and all on one frequency grid (the spectra aligned).
   Road-roughness lines move with the speed and the other traffic's excitation varies from pass
-  to pass; the bridge's frequency stays.
+  to pass; the bridge's frequency stays;
+- ``"matched"``: a survey's passes each projected on the record the mode gives a moving sensor
+  (its shape along the path at the pass's speed), the projections stacked (``matched``): the
+  moving sensor's split f -+ v / (2 L_k) modelled, not picked. Not a one-record spectrum:
+  ``matched.identify_matched`` runs it, ``identify_flagged`` refuses it.
 
 ``identify_flagged`` runs one method on one record; ``identify_average`` the average over passes.
 Both take the sensor vehicle's natural frequencies (flag ``"vehicle"``) and, optionally, the
@@ -85,6 +89,10 @@ def _fdd_spectrum(x, fs, bands):
     return f, np.sqrt(s1)
 
 
+def _stacked_only(x, fs, bands):
+    raise ValueError("'matched' stacks a survey's passes: call matched.identify_matched, not a one-record spectrum")
+
+
 METHODS: dict[str, Method] = {
     m.name: m
     for m in (
@@ -92,6 +100,7 @@ METHODS: dict[str, Method] = {
         Method("fdd", _fdd_spectrum, True, "Brincker, Zhang & Andersen 2001"),
         Method("ssi-cov", _peak_spectrum, False, "Peeters & De Roeck 1999"),
         Method("peak-average", _peak_spectrum, False, "peak picking of spectra averaged over passes"),
+        Method("matched", _stacked_only, False, "matched filter of the moving sensor's record (Kay 1998)"),
     )
 }
 
@@ -173,7 +182,7 @@ def identify_flagged(
     outlier_level : float
         The largest accepted probability that the band's peak is noise [-] (flag ``"snr"``, ``outliers``).
     """
-    v.choice("identify_flagged", "method", method, tuple(m for m in METHODS if m != "peak-average"))
+    v.choice("identify_flagged", "method", method, tuple(m for m in METHODS if m not in ("peak-average", "matched")))
     x = np.asarray(signals, float)
     x = x[:, None] if x.ndim == 1 else x
     m = METHODS[method]

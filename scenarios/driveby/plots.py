@@ -31,23 +31,35 @@ def plot_spectra(spectra, true_hz, ax=None, title: str = ""):
     return ax
 
 
-def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=None):
-    """Median abs(error) [%] of mode 1 against speed, a line per (signal, method, sensor); flagged results
-    count as failed (infinite) and a median that is a failure is drawn at the top as a cross."""
+def _style(k: int) -> dict:
+    """The k-th method's colour and line: the ten default colours, then dashed (``plot_error_against_speed``)."""
+    return {"color": f"C{k % 10}", "ls": "-" if k < 10 else "--"}
+
+
+#: [%] where a failed median (flagged, or none found) is drawn, as a cross above the lines.
+FAILED_AT = 30.0
+
+
+def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=None, methods=None):
+    """Median abs(error) [%] of mode 1 against speed, a line per (signal, method, sensor) (of
+    ``methods``, default those in ``rows``, in that order for the colours); flagged results
+    count as failed (infinite), and a median that is a failure is drawn as a cross at
+    ``FAILED_AT``, not joined to the line (which runs through the medians that are numbers)."""
     import matplotlib.pyplot as plt
 
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 4))
     picked = s.select(rows, bridge=bridge, road=road, traffic=traffic, mode=1)
-    speeds = sorted({r["speed [m/s]"] for r in picked})
-    top = 30.0
-    for k, key in enumerate(s.methods_of(picked)):
+    speeds = np.array(sorted({r["speed [m/s]"] for r in picked}))
+    for k, key in enumerate(methods if methods is not None else s.methods_of(picked)):
+        if not s.select(picked, **s.of_method(key)):
+            continue
         e = np.array([100 * s.median_error(picked, **s.of_method(key), **{"speed [m/s]": v}) for v in speeds])
-        ax.semilogy(speeds, np.minimum(e, top), marker="o", ms=3, color=f"C{k}", label=s.method_label(key))
-        failed = np.isinf(e)
-        ax.plot(np.array(speeds)[failed], np.full(failed.sum(), top), "x", color=f"C{k}")
+        failed = ~np.isfinite(e)
+        ax.semilogy(speeds, np.where(failed, np.nan, e), marker="o", ms=3, label=s.method_label(key), **_style(k))
+        ax.plot(speeds[failed], np.full(failed.sum(), FAILED_AT), "x", color=_style(k)["color"])
     ax.axhline(2.0, color="k", ls=":", lw=0.8)
-    ax.set_ylim(0.05, top * 1.3)
+    ax.set_ylim(0.05, FAILED_AT * 1.3)
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel("median |error| of mode 1 [%]")
     ax.set_title(f"road {road}")
@@ -55,21 +67,33 @@ def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=Non
     return ax
 
 
+#: Legend entries per row below the panels of ``write_error_figure``.
+LEGEND_COLUMNS = 4
+
+
 def write_error_figure(rows, bridge: str, traffic: bool, path):
-    """One panel per road class of ``plot_error_against_speed``; returns ``path``."""
+    """One panel per road class of ``plot_error_against_speed``, the legend below them (one
+    entry per method, the same colours in every panel); returns ``path``."""
     import matplotlib.pyplot as plt
 
     from bridge_ffrf.files import write_figure_atomic
     from postproc.plots import check_labelled
 
     roads = [r for r in ROADS if s.select(rows, bridge=bridge, road=r)]
-    fig, axes = plt.subplots(1, len(roads), figsize=(3.6 * len(roads) + 2.4, 4.0), sharey=True, squeeze=False)
+    methods = s.methods_of(s.select(rows, bridge=bridge, traffic=traffic, mode=1))
+    legend_rows = -(-len(methods) // LEGEND_COLUMNS)
+    height = 4.0 + 0.22 * legend_rows  # [in] the panels' 4 in and the legend's rows
+    fig, axes = plt.subplots(1, len(roads), figsize=(3.6 * len(roads), height), sharey=True, squeeze=False)
     for ax, road in zip(axes[0], roads, strict=True):
-        plot_error_against_speed(rows, bridge, road, traffic, ax)
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="center right", fontsize=7)
+        plot_error_against_speed(rows, bridge, road, traffic, ax, methods)
+    entries = {}
+    for ax in axes[0]:
+        entries.update(zip(*reversed(ax.get_legend_handles_labels()), strict=True))
+    labels = [s.method_label(m) for m in methods if s.method_label(m) in entries]
+    fig.legend([entries[x] for x in labels], labels, loc="lower center", ncol=LEGEND_COLUMNS, fontsize=7,
+               frameon=False)  # fmt: skip
     fig.suptitle(f"{bridge}, {'with' if traffic else 'without'} other traffic (x: median failed, flagged)")
-    fig.tight_layout(rect=(0, 0, 1 - 2.4 / (3.6 * len(roads) + 2.4), 1))
+    fig.tight_layout(rect=(0, (0.22 * legend_rows + 0.1) / height, 1, 1))
     check_labelled(fig)
     write_figure_atomic(fig, path, dpi=110)
     plt.close(fig)

@@ -55,7 +55,7 @@ def _yes(x: bool) -> str:
 
 TARGET_HEAD = (
     "| bridge | best signal, method (A, B, <= 10 m/s, no traffic) | median [%] | worst [%] | flagged [%] | met "
-    "| smooth <= 5 m/s: the worst method's worst [%] | every method within 1 % | the survey meets the rough-road "
+    "| smooth <= 5 m/s: the worst method's worst [%] | every method within 1 % | a survey meets the rough-road "
     "target at [m/s] |"
 )
 
@@ -77,15 +77,18 @@ def target_lines(rows, bridges) -> list[str]:
 
 
 def _survey_met(rows, bridge: str) -> str:
-    """The nominal speeds [m/s] at which a survey of ``bridge`` meets the rough-road target alone
-    (``summary.survey_target``), the sensor vehicle named where it is not the study's; 'none'."""
-    on = s.select(rows, bridge=bridge, method="survey", mode=1)
+    """Per survey method (``summary.SURVEY_METHODS``), the nominal speeds [m/s] at which it meets
+    the rough-road target on ``bridge`` alone (``summary.survey_target``), the sensor vehicle named
+    where it is not the study's; 'none'."""
     found = []
-    for sensor in dict.fromkeys(r["sensor"] for r in on):
-        speeds = sorted({r["speed [m/s]"] for r in on if r["sensor"] == sensor})
-        met = [f"{v:g}" for v in speeds if s.survey_target(rows, bridge, sensor, v).get("met")]
-        if met:
-            found.append(", ".join(met) + ("" if sensor == s.DEFAULT_SENSOR else f" ({sensor})"))
+    for method in s.SURVEY_METHODS:
+        on = s.select(rows, bridge=bridge, method=method, mode=1)
+        for sensor in dict.fromkeys(r["sensor"] for r in on):
+            speeds = sorted({r["speed [m/s]"] for r in on if r["sensor"] == sensor})
+            met = [f"{v:g}" for v in speeds if s.survey_target(rows, bridge, sensor, v, method).get("met")]
+            if met:
+                by = "" if sensor == s.DEFAULT_SENSOR else f" ({sensor})"
+                found.append(f"{method}{by}: " + ", ".join(met))
     return "; ".join(found) or "none"
 
 
@@ -138,7 +141,7 @@ def smooth_lines(rows, bridges) -> list[str]:
 
 
 SURVEY_HEAD = (
-    "| bridge | sensor | nominal speed [m/s] | passes' speeds [m/s] | smooth [%] | A [%] | B [%] | C [%] "
+    "| bridge | sensor | method | nominal speed [m/s] | passes' speeds [m/s] | smooth [%] | A [%] | B [%] | C [%] "
     "| A and B: median / worst [%] | target met |"
 )
 
@@ -153,22 +156,24 @@ def _signed(row) -> str:
 
 
 def survey_lines(rows, bridges, passes: int) -> list[str]:
-    """Per bridge, sensor vehicle and nominal speed: mode 1 of the survey (``passes`` passes,
-    method ``"survey"``) on each road class, and the rough-road target on it alone."""
+    """Per bridge, sensor vehicle, survey method (``summary.SURVEY_METHODS``) and nominal speed:
+    mode 1 of the survey (``passes`` passes) on each road class, and the rough-road target on it
+    alone."""
     from .study import speed_factors
 
-    lines = [SURVEY_HEAD, "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [SURVEY_HEAD, "|---|---|---|---|---|---|---|---|---|---|---|"]
     low, high = min(speed_factors(passes)), max(speed_factors(passes))
     for b in bridges:
-        on = s.select(rows, bridge=b, method="survey", mode=1)
+        on = s.select(rows, bridge=b, method=s.SURVEY_METHODS, mode=1)
         for sensor in dict.fromkeys(r["sensor"] for r in on):
-            for v in sorted({r["speed [m/s]"] for r in on}):
-                at = {(r["road"]): r for r in s.select(on, sensor=sensor, **{"speed [m/s]": v})}
-                t = s.survey_target(rows, b, sensor, v)
-                met = _yes(t["met"]) if v <= s.ROUGH_TARGET["speed"] else "-"
-                cells = " | ".join(_signed(at.get(road)) for road in ROADS)
-                lines.append(f"| {b} | {sensor} | {v:g} | {low * v:.3g}-{high * v:.3g} | {cells} "
-                             f"| {_pct(t['median'])} / {_pct(t['worst'])} | {met} |")  # fmt: skip
+            for method in s.SURVEY_METHODS:
+                for v in sorted({r["speed [m/s]"] for r in on if r["method"] == method}):
+                    at = {(r["road"]): r for r in s.select(on, sensor=sensor, method=method, **{"speed [m/s]": v})}
+                    t = s.survey_target(rows, b, sensor, v, method)
+                    met = _yes(t["met"]) if v <= s.ROUGH_TARGET["speed"] else "-"
+                    cells = " | ".join(_signed(at.get(road)) for road in ROADS)
+                    lines.append(f"| {b} | {sensor} | {method} | {v:g} | {low * v:.3g}-{high * v:.3g} | {cells} "
+                                 f"| {_pct(t['median'])} / {_pct(t['worst'])} | {met} |")  # fmt: skip
     return lines
 
 
@@ -211,7 +216,8 @@ def summary_markdown(rows, damage, settings, command: str, wall_time_s: float) -
         *confusion_lines(rows), "",
         "## The survey", "",
         f"Mode 1 of the averaged distinct-speed survey ({settings.survey} passes at distinct speeds about each "
-        "nominal one, the residual's spectra averaged, no other traffic): its signed error on each road, with "
+        "nominal one, no other traffic), by the residual's spectra averaged (`survey`) and by the matched stack "
+        "of the same passes (`matched`, the moving sensor's split modelled): its signed error on each road, with "
         "its flags where it has any (a flagged survey counts as failed), and the rough-road target (classes A "
         f"and B, <= {s.ROUGH_TARGET['speed']:g} m/s) on it alone:", "",
         *(survey_lines(rows, bridges, settings.survey) if settings.survey else ["No survey was run."]), "",

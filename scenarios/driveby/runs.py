@@ -37,6 +37,7 @@ class PassSignals:
     vehicle_hz: tuple
     lag: tuple | None  # (spacing [m], speed [m/s]) of the residual's pair
     speed: float = 0.0  # [m/s] of the pass (the driving split v / (2 L_k) of the "split" flag)
+    residual_x: np.ndarray | None = None  # [m] the residual's front tyre on the deck, from its start (``matched``)
 
 
 def pass_signals(record, road_elevation, f_max: float) -> PassSignals:
@@ -47,7 +48,7 @@ def pass_signals(record, road_elevation, f_max: float) -> PassSignals:
     road_body = vehicle_response(model, road_c, fs, f_max)
     on = record.on_bridge
     signals = {"body": (record.accelerations[on, :1], road_body[on, :1]), "contact": (contact[on], road_c[on])}
-    lag = None
+    lag, position = None, None
     pairs = pairs_on_track(model)
     if pairs:
         front, rear, spacing = pairs[0]
@@ -57,7 +58,8 @@ def pass_signals(record, road_elevation, f_max: float) -> PassSignals:
         res_road = contact_residual(road_c, fs, front, rear, spacing, record.speed)
         signals["residual"] = (res[sel, None], res_road[sel, None])
         lag = (spacing, record.speed)
-    return PassSignals(signals, fs, vehicle_frequencies(model), lag, float(record.speed))
+        position = x[sel] - record.deck[0]
+    return PassSignals(signals, fs, vehicle_frequencies(model), lag, float(record.speed), position)
 
 
 def vehicle_frequencies(model) -> tuple[float, ...]:
@@ -82,7 +84,7 @@ def _blind(idents, lag, design_hz):
             for i, fd in zip(idents, design_hz, strict=True)]  # fmt: skip
 
 
-def _blind_average(idents, lags, design_hz):
+def blind_average(idents, lags, design_hz):
     """``_blind`` for the passes' averaged spectrum: each pass keeps 2 abs(sin(pi f tau)) of the
     mode at its own lag (``residual.blind_factor``), and their average the root mean square of
     those gains (the passes' powers are averaged); flagged where that is below ``BLIND_MIN``."""
@@ -132,7 +134,7 @@ def group_rows(
                 spread = spread_flags([found[k] for found in per_pass], tolerance)
                 for j, found in enumerate(per_pass):
                     ident = found[k].with_flags("spread") if spread else found[k]
-                    rows.append(_row(j, signal, method, k, ident, true_hz[k]))
+                    rows.append(result_row(j, signal, method, k, ident, true_hz[k]))
     for signal in AVERAGED:
         if signal in first.signals and len(passes) > 1:
             rows += average_rows(passes, signal, bands, true_hz, half_waves, tolerance, outlier_level)
@@ -163,8 +165,8 @@ def average_rows(
     own = None if half_waves is None else [splits(p.speed) for p in passes]
     found = identify_average(xs, first.fs, bands, first.vehicle_hz, roads, False, splits(fastest), tolerance,
                              outlier_level, own)  # fmt: skip
-    found = _blind_average(found, [p.lag for p in passes], true_hz) if signal == "residual" else found
-    return [_row("all", signal, method, k, ident, true_hz[k]) for k, ident in enumerate(found)]
+    found = blind_average(found, [p.lag for p in passes], true_hz) if signal == "residual" else found
+    return [result_row("all", signal, method, k, ident, true_hz[k]) for k, ident in enumerate(found)]
 
 
 def single_rows(
@@ -178,7 +180,7 @@ def single_rows(
     found = identify_flagged(x, p.fs, bands, "peak", p.vehicle_hz, road, resolution, False, splits, tolerance,
                              outlier_level)  # fmt: skip
     found = _blind(found, p.lag, true_hz) if signal == "residual" else found
-    return [_row(j, signal, "peak", k, ident, true_hz[k]) for k, ident in enumerate(found)]
+    return [result_row(j, signal, "peak", k, ident, true_hz[k]) for k, ident in enumerate(found)]
 
 
 def _long_enough(passes, signal: str, resolution: float) -> bool:
@@ -191,7 +193,7 @@ def _long_enough(passes, signal: str, resolution: float) -> bool:
     return True
 
 
-def _row(pass_, signal, method, k, ident, f_true) -> dict:
+def result_row(pass_, signal, method, k, ident, f_true) -> dict:
     return {
         "pass": pass_, "signal": signal, "method": method, "mode": k + 1, "f_true [Hz]": float(f_true),
         "f_identified [Hz]": ident.frequency, "error [-]": (ident.frequency - f_true) / f_true, "flag": ident.flag,

@@ -146,12 +146,16 @@ def smooth_bounds(rows, bridge: str) -> dict:
     return out
 
 
-def survey_target(rows, bridge: str, sensor: str, speed: float) -> dict:
-    """The rough-road target on the surveys (method ``"survey"``) of ``bridge`` by ``sensor`` at
-    nominal ``speed`` [m/s] alone: median and worst abs(error) [-] over classes A and B, mode 1,
-    flagged failed, and whether they meet it (False above the target's top speed)."""
+#: The methods of a survey's passes (``survey``, ``matched``), in the order the reports list them.
+SURVEY_METHODS = ("survey", "matched")
+
+
+def survey_target(rows, bridge: str, sensor: str, speed: float, method: str = "survey") -> dict:
+    """The rough-road target on the surveys (``method``, of ``SURVEY_METHODS``) of ``bridge`` by
+    ``sensor`` at nominal ``speed`` [m/s] alone: median and worst abs(error) [-] over classes A
+    and B, mode 1, flagged failed, and whether they meet it (False above the target's top speed)."""
     t = ROUGH_TARGET
-    picked = select(rows, bridge=bridge, sensor=sensor, method="survey", mode=1, road=t["roads"],
+    picked = select(rows, bridge=bridge, sensor=sensor, method=method, mode=1, road=t["roads"],
                     **{"speed [m/s]": speed})  # fmt: skip
     if not picked:
         return {}

@@ -41,12 +41,13 @@ from bridge_ffrf import validation as v
 
 def peak_uncertainty_factor(envelope=None, window: str = "hann", points: int = 4001) -> float:
     """kappa [-] of the module docstring: the peak estimator's standard deviation in units of
-    1 / (pi s T), for a ``window`` (``"hann"`` or ``"boxcar"``) and an amplitude ``envelope``
+    1 / (pi s T), for a ``window`` (``"hann"``, ``"sine"``: sin(pi t), the matched survey's
+    demodulation by a half-wave, ``matched``, or ``"boxcar"``) and an amplitude ``envelope``
     (a function of t in [0, 1]; None: constant)."""
-    v.choice("peak_uncertainty_factor", "window", window, ("hann", "boxcar"))
+    v.choice("peak_uncertainty_factor", "window", window, ("hann", "sine", "boxcar"))
     t = np.linspace(0.0, 1.0, points)
     u = t - 0.5
-    w = np.sin(np.pi * t) ** 2 if window == "hann" else np.ones_like(t)
+    w = {"hann": np.sin(np.pi * t) ** 2, "sine": np.sin(np.pi * t), "boxcar": np.ones_like(t)}[window]
     a = np.ones_like(t) if envelope is None else np.asarray(envelope(t), float)
 
     def integral(y):

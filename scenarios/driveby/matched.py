@@ -1,0 +1,221 @@
+"""The matched survey: a survey's passes projected on the record a mode of frequency f gives a
+moving sensor, and stacked (method ``"matched"`` of the study).
+
+Why. A mode of frequency f, shape phi(x) on the sensor's path and modal coordinate q(t) is seen
+from a contact point at x(t) = x_0 + v t as phi(x(t)) q(t); the sensors measure its second
+derivative
+
+    d^2/dt^2 [phi(x) q] = v^2 phi''(x) q + 2 v phi'(x) q' + phi(x) q''.
+
+With q = cos(w t + theta) the spectrum of this record is the two lines f -+ v / (2 L_k) of Yang,
+Lin & Yau (2004; ``split``), and the plain spectrum's peak is biased by them: where the shape
+changes sign along the path (two half-waves) the record's spectrum has a dip at f and the peak
+sits on a line; where the lines merge, the acceleration's weighting lifts the upper one
+(``split``'s model record: the peak of a 25 m beam's mode at 2.52 Hz seen at 15 m/s sits
++1.4 % above f, of a 30 + 30 m girder's mode at 2.98 Hz at 10 m/s +5.5 %: docs/driveby.md,
+"The matched survey"). But the shape and each pass's speed are known: the bridge's geometry
+and the vehicle's speedometer are inputs, not the answer. So for a candidate f the record's
+expected form is known up to an amplitude and a phase, the span of
+
+    g_c(t) = d^2/dt^2 [phi(x(t)) cos(w t)],    g_s(t) = d^2/dt^2 [phi(x(t)) sin(w t)],
+
+and the least-squares projection of the record on that span, E(f) = b^T G^-1 b (b the record's
+products with g_c and g_s, G their Gram matrix), is the share of the record the mode at f
+explains: the matched filter of a sinusoid of unknown phase in white noise (Kay 1998,
+"Fundamentals of Statistical Signal Processing: Detection Theory", sect. 7.6, the generalized
+likelihood ratio of a known signal shape of unknown amplitude and phase). It peaks at the
+mode's f, not at a line, because the demodulation by phi folds the two lines back onto f. The
+residual of two contact points keeps the form: front(t) minus rear(t + tau) is
+d^2/dt^2 [phi(x(t)) (q(t) - q(t + tau))], one sinusoid at f times phi at the front tyre's x.
+
+Stacking. Each pass's E_k(f) is scaled to unit mean over the search band (as the survey's
+spectra are, ``methods.average_spectrum``, so that a loud pass does not outweigh the others)
+and the passes' scaled E_k are averaged: the passes' own lines move with their speeds, the f
+they share stays. The frequency is the stack's largest value in the band, refined by a
+parabola (``identify.pick_peak``).
+
+What the model leaves out, and what then carries the error: the damping (q decays, a real
+envelope: symmetric, so no bias to first order), the vibration's build-up and the road-driven
+forcing during the crossing (q is a narrow-band random process, not one sinusoid: its wandering
+phase scatters each pass's peak, which the stack averages and the ``spread`` flag weighs), and
+the forced response at the forcing's frequencies.
+
+Flags (``quality``): ``edge``, ``snr`` (for white noise E is chi-square with two degrees of
+freedom, as a periodogram bin, so the stack's outlier test is the averaged spectrum's, with the
+passes' effective number), ``vehicle``, ``road`` (the road-only part through the same
+estimator), ``spread`` (the passes' own matched peaks, Student's t, ``quality.average_spread``),
+``blind`` (``runs``), ``imprecise``. ``split`` does not apply: the split is the model, so its
+bias is taken as 0; the uncertainty is the averaged spectrum's over the shortest pass, with the
+demodulated record's factor (``MATCHED_KAPPA``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal as sps
+from scipy.interpolate import CubicSpline
+
+from bridge_ffrf import validation as v
+
+from .identify import DEFAULT_GRID, pick_peak
+from .outliers import DEFAULT_OUTLIER_LEVEL, effective_passes
+from .quality import (
+    DEFAULT_TOLERANCE,
+    Identification,
+    average_spread,
+    context_flags,
+    peak_flags,
+    value_at,
+    warn_untrusted,
+)
+from .uncertainty import frequency_uncertainty, peak_uncertainty_factor
+
+#: The method's name in the study's ``method`` column.
+MATCHED_METHOD = "matched"
+#: The decimated record's rate, this many times the band's top edge [-] (ours: 8 keeps the mode's
+#: band far below the Nyquist frequency and the basis well sampled; the cost is the projection's).
+MATCHED_RATE = 8.0
+#: kappa of ``uncertainty`` for the demodulated record: the window phi and the envelope phi, one
+#: half-wave (sin(pi t) each; the estimator weighs the record by the shape it expects).
+MATCHED_KAPPA = peak_uncertainty_factor(lambda t: np.sin(np.pi * t), window="sine")
+
+
+def shape_terms(shape, position) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """phi, phi' [1/m] and phi'' [1/m^2] of ``shape`` ((x [m], phi [-]) along the path,
+    ``bridges.path_shapes``) at ``position`` [m] (a cubic spline through the table)."""
+    x, phi = (np.asarray(a, float) for a in shape)
+    spline = CubicSpline(x, phi)
+    p = np.asarray(position, float)
+    return spline(p), spline(p, 1), spline(p, 2)
+
+
+def matched_power(x, fs: float, position, speed: float, shape, grid: float = DEFAULT_GRID):
+    """Frequencies [Hz] (0 up to a quarter of ``fs``, about ``grid`` [Hz] apart) and E(f)
+    [unit^2]: the energy of the record ``x`` ((n,), sampled at ``fs`` [Hz]) that the mode at f
+    explains, seen from a sensor at ``position`` ((n,) [m] along the path, moving at ``speed``
+    [m/s]) through ``shape`` (module docstring).
+
+    With G(t) = (A + i w B - w^2 C) exp(i w t), A = v^2 phi'', B = 2 v phi', C = phi (so that
+    g_c = Re G, g_s = Im G), every sum the projection needs is a Fourier sum: x . G of x A, x B
+    and x C at w; G . G of A^2, A C, C^2, B^2, A B and B C at 2 w; and |G| . |G| of plain sums;
+    so one zero-padded FFT per product gives every frequency of the grid at once.
+    """
+    v.positive("matched_power", "fs", fs, "Hz")
+    v.positive("matched_power", "speed", speed, "m/s")
+    v.positive("matched_power", "grid", grid, "Hz")
+    x = np.asarray(x, float)
+    phi, d1, d2 = shape_terms(shape, position)
+    a, b, c = speed**2 * d2, 2 * speed * d1, phi
+    nfft = max(len(x), int(np.ceil(fs / grid)))
+    n_f = nfft // 4  # 2 w stays below the Nyquist frequency
+    f = np.arange(n_f) * fs / nfft
+    w = 2 * np.pi * f
+
+    def at_w(y):  # sum of y(t) exp(i w t) at each w of the grid
+        return np.conj(np.fft.rfft(y, nfft))[:n_f]
+
+    def at_2w(y):  # the same at 2 w
+        return np.conj(np.fft.rfft(y, nfft))[: 2 * n_f : 2]
+
+    xg = at_w(x * a) + 1j * w * at_w(x * b) - w**2 * at_w(x * c)
+    gg = (at_2w(a * a) - 2 * w**2 * at_2w(a * c) + w**4 * at_2w(c * c) - w**2 * at_2w(b * b)
+          + 2j * (w * at_2w(a * b) - w**3 * at_2w(b * c)))  # fmt: skip
+    g2 = np.sum(a * a) - 2 * w**2 * np.sum(a * c) + w**4 * np.sum(c * c) + w**2 * np.sum(b * b)
+    cc, ss, cs = 0.5 * (g2 + gg.real), 0.5 * (g2 - gg.real), 0.5 * gg.imag
+    bc, bs = xg.real, xg.imag
+    det = cc * ss - cs**2
+    with np.errstate(divide="ignore", invalid="ignore"):  # f = 0: the sine's basis vanishes
+        e = (ss * bc**2 - 2 * cs * bc * bs + cc * bs**2) / det
+    return f, np.where(det > 1e-12 * g2**2, e, 0.0)
+
+
+def _decimated(x, position, fs: float, band):
+    """``x`` and ``position`` at about ``MATCHED_RATE`` times the band's top edge (an integer
+    factor; ``x`` anti-alias filtered, ``position`` sampled), and the rate [Hz]."""
+    q = max(int(fs // (MATCHED_RATE * band[1])), 1)
+    if q == 1:
+        return np.asarray(x, float), np.asarray(position, float), fs
+    return sps.resample_poly(np.asarray(x, float), 1, q), np.asarray(position, float)[::q], fs / q
+
+
+def common_grid(records, fs: float, band, grid: float = DEFAULT_GRID) -> float:
+    """[Hz] the grid step, at most ``grid``, at which every pass of ``records`` (as
+    ``matched_stack``), decimated for ``band``, pads to one FFT length: one grid for all."""
+    fd = _decimated(np.zeros(2), np.zeros(2), fs, band)[2]
+    q = int(round(fs / fd))
+    longest = max(-(-len(x) // q) for x, _, _ in records)
+    return min(grid, fd / longest)
+
+
+def matched_stack(records, fs: float, band, shape, grid: float = DEFAULT_GRID):
+    """The passes' stacked matched spectrum: frequencies [Hz] (``matched_power``'s grid,
+    ``common_grid``, the passes decimated alike), the mean of the passes' E_k each scaled to unit mean over ``band``
+    [Hz] [-], the scaled E_k (passes x frequencies) and the scales [1/unit^2]. ``records``: per
+    pass (x (n,), position (n,) [m], speed [m/s]), padded alike to the longest."""
+    if len(records) < 1:
+        raise ValueError("matched_stack: needs one or more passes")
+    step = common_grid(records, fs, band, grid)
+    each, scales = [], []
+    for x, position, speed in records:
+        y, p, fd = _decimated(x, position, fs, band)
+        f, e = matched_power(y, fd, p, speed, shape, step)
+        inside = (f >= band[0]) & (f <= band[1])
+        scale = 1.0 / np.mean(e[inside]) if np.mean(e[inside]) > 0 else 0.0
+        each.append(e * scale)
+        scales.append(scale)
+    each = np.array(each)
+    return f, each.mean(axis=0), each, scales
+
+
+def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
+                     tolerance: float = DEFAULT_TOLERANCE, outlier_level: float = DEFAULT_OUTLIER_LEVEL,
+                     warn: bool = True) -> Identification:  # fmt: skip
+    """The flagged frequency [Hz] of one mode from a survey's passes by the matched stack.
+
+    Parameters
+    ----------
+    records : sequence of (x, position, speed)
+        Per pass: the record (n,) [m/s^2], the sensor's position on the path (n,) [m] from the
+        deck's start, and its speed [m/s].
+    fs : float
+        Sampling rate [Hz].
+    band : (low, high)
+        The mode's search band [Hz].
+    shape : (x, phi)
+        The mode's shape along the path (``bridges.path_shapes``).
+    vehicle_hz : sequence of float
+        The sensor vehicle's natural frequencies [Hz] (flag ``"vehicle"``).
+    roads : sequence of (n,) arrays, optional
+        The records' road-only parts (flag ``"road"``).
+    tolerance, outlier_level : float
+        As ``methods.identify_flagged`` [-].
+    warn : bool
+        Warn (``quality.UntrustedIdentification``) when the mode is flagged.
+    """
+    f, stack, each, scales = matched_stack(records, fs, band, shape)
+    inside = np.nonzero((f >= band[0]) & (f <= band[1]))[0]
+    k = inside[np.argmax(stack[inside])]
+    f_id = pick_peak(f, np.sqrt(stack), band)
+    edge = bool(k in (inside[0], inside[-1]))
+    duration = min(len(x) for x, _, _ in records) / fs
+    rf = 1.0 / duration
+    levels = [np.median(e[inside]) for e in each]
+    snr, flags = peak_flags(f, np.sqrt(stack), band, f_id, edge, rf, outlier_level, effective_passes(levels))
+    uncertainty = frequency_uncertainty(snr, duration, MATCHED_KAPPA) / np.sqrt(len(records))
+    share = None
+    if roads is not None and np.isfinite(f_id):
+        power = []
+        for r, (_, p, speed), scale in zip(roads, records, scales, strict=True):
+            y, pd, fd = _decimated(r, p, fs, band)
+            _, e_r = matched_power(y, fd, pd, speed, shape, common_grid(records, fs, band))
+            power.append(e_r * scale)
+        # the road's amplitude over the record's at the peak, as the spectra's share (``methods``)
+        share = float(np.sqrt(value_at(f, np.mean(power, axis=0), f_id) / value_at(f, stack, f_id)))
+    ident = Identification(f_id, snr, flags, uncertainty)
+    ident = context_flags(ident, rf, vehicle_hz, share, 0.0, tolerance)
+    singles = [pick_peak(f, np.sqrt(e), band) for e in each]
+    if average_spread(singles, f_id, 0.0, tolerance):
+        ident = ident.with_flags("spread")
+    if warn:
+        warn_untrusted([ident], "identify_matched")
+    return ident

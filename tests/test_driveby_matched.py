@@ -1,0 +1,109 @@
+"""The matched survey (scenarios.driveby.matched): its Fourier form against a direct least-squares
+projection, and synthetic moving-sensor records of a known mode at known speeds, where the plain
+survey's averaged spectrum is biased by the moving sensor's split and the matched stack is not."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from scenarios.driveby.matched import MATCHED_METHOD, identify_matched, matched_power, shape_terms
+from scenarios.driveby.methods import METHODS, average_spectrum, identify_flagged
+from scenarios.driveby.quality import UntrustedIdentification
+from scenarios.driveby.study import speed_factors
+
+FS = 100.0  # [Hz] the synthetic records' rate
+
+
+def sine_shape(half_wave: float, half_waves: int):
+    """(x [m], phi [-]) of sin(pi x / L_k) over ``half_waves`` half-waves of ``half_wave`` [m]."""
+    x = np.linspace(0.0, half_wave * half_waves, 801)
+    return x, np.sin(np.pi * x / half_wave)
+
+
+def moving_record(f, speed, shape, zeta=0.0, noise=0.0, seed=0, phase=0.3):
+    """The acceleration d^2/dt^2 [phi(v t) q(t)], q = exp(-zeta w t) cos(w t + phase), of a mode
+    of ``f`` [Hz] seen at ``speed`` [m/s] over the whole path, with white noise of standard
+    deviation ``noise`` times the record's RMS: (record, position [m])."""
+    x_end = shape[0][-1]
+    t = np.arange(int(x_end / speed * FS)) / FS
+    position = speed * t
+    phi, d1, d2 = shape_terms(shape, position)
+    w = 2 * np.pi * f
+    # q and its derivatives, q = exp(-a t) cos(w t + phase), a = zeta w
+    a = zeta * w
+    c, s = np.cos(w * t + phase), np.sin(w * t + phase)
+    env = np.exp(-a * t)
+    q = env * c
+    dq = env * (-a * c - w * s)
+    ddq = env * ((a * a - w * w) * c + 2 * a * w * s)
+    x = speed**2 * d2 * q + 2 * speed * d1 * dq + phi * ddq
+    rng = np.random.default_rng(seed)
+    return x + noise * np.sqrt(np.mean(x**2)) * rng.standard_normal(len(x)), position
+
+
+def survey(f, nominal, shape, **kw):
+    """11 passes at 0.5-1.5 times ``nominal`` [m/s] (the study's survey speeds), each with its own noise seed."""
+    return [(*moving_record(f, nominal * c, shape, seed=k, **kw), nominal * c) for k, c in enumerate(speed_factors(11))]
+
+
+def test_the_fourier_form_is_the_least_squares_projection():
+    # a second implementation: the record's least-squares fit on the two basis functions
+    # d^2/dt^2 [phi cos(w t)] and d^2/dt^2 [phi sin(w t)], frequency by frequency
+    rng = np.random.default_rng(4)
+    shape = sine_shape(30.0, 2)
+    speed = 12.0
+    t = np.arange(int(60.0 / speed * FS)) / FS
+    x = rng.standard_normal(len(t))
+    f, e = matched_power(x, FS, speed * t, speed, shape, 0.01)
+    phi, d1, d2 = shape_terms(shape, speed * t)
+    for k in (37, 123, 300, len(f) - 1):
+        w = 2 * np.pi * f[k]
+        g = (speed**2 * d2 + 2j * w * speed * d1 - w**2 * phi) * np.exp(1j * w * t)
+        basis = np.column_stack([g.real, g.imag])
+        coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
+        # round-off of sums over some 500 samples: 1e-9 relative
+        assert e[k] == pytest.approx(float(x @ basis @ coef), rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("f", "half_wave", "half_waves", "nominal", "biased"),
+    [
+        (2.98, 30.0, 2, 10.0, 0.03),  # the 30 + 30 m girder's mode 1: two half-waves, the plain survey on a line
+        (2.52, 25.0, 1, 10.0, 0.006),  # the 25 m beam's: one half-wave, the upper line weighted by f^2
+    ],
+)
+def test_the_matched_stack_finds_the_mode_where_the_survey_is_biased(f, half_wave, half_waves, nominal, biased):
+    shape = sine_shape(half_wave, half_waves)
+    band = (f / 1.25, f * 1.25)
+    records = survey(f, nominal, shape, noise=0.5)
+    # the plain survey of the same records: the averaged spectrum's peak sits above f
+    fa, aa, _ = average_spectrum([x for x, _, _ in records], FS, [band])
+    inside = (fa >= band[0]) & (fa <= band[1])
+    assert fa[inside][np.argmax(aa[inside])] / f - 1 > biased
+    found = identify_matched(records, FS, band, shape, warn=False)
+    assert found.trusted, found.flag
+    # four of its own standard uncertainties: a normal error beyond them has a probability of 6e-5
+    assert abs(found.frequency - f) < 4 * found.uncertainty
+    assert found.uncertainty < 0.005 * f  # and the record fixes f to better than 0.5 %
+    # damping (2 %, a decaying envelope, real: symmetric) leaves it within the same bound
+    damped = identify_matched(survey(f, nominal, shape, noise=0.5, zeta=0.02), FS, band, shape, warn=False)
+    assert abs(damped.frequency - f) < 4 * damped.uncertainty
+
+
+def test_noise_alone_is_flagged_and_warned():
+    shape = sine_shape(25.0, 1)
+    rng = np.random.default_rng(7)
+    records = []
+    for c in speed_factors(11):
+        t = np.arange(int(25.0 / (10.0 * c) * FS)) / FS
+        records.append((rng.standard_normal(len(t)), 10.0 * c * t, 10.0 * c))
+    with pytest.warns(UntrustedIdentification, match="identify_matched"):
+        found = identify_matched(records, FS, (2.0, 3.15), shape)
+    assert not found.trusted
+
+
+def test_matched_is_a_registered_method_that_stacks_passes():
+    assert MATCHED_METHOD in METHODS
+    with pytest.raises(ValueError, match="method"):
+        identify_flagged(np.zeros(500), FS, [(2.0, 3.0)], method=MATCHED_METHOD)
