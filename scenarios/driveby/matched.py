@@ -10,20 +10,25 @@ derivative
 With q = cos(w t + theta) the spectrum of this record is the two lines f -+ v / (2 L_k) of Yang,
 Lin & Yau (2004; ``split``), and the plain spectrum's peak is biased by them: where the shape
 changes sign along the path (two half-waves) the record's spectrum has a dip at f and the peak
-sits on a line; where the lines merge, the acceleration's weighting lifts the upper one
-(``split``'s model record: the peak of a 25 m beam's mode at 2.52 Hz seen at 15 m/s sits
-+1.4 % above f, of a 30 + 30 m girder's mode at 2.98 Hz at 10 m/s +5.5 %: docs/driveby.md,
-"The matched survey"). But the shape and each pass's speed are known: the bridge's geometry
-and the vehicle's speedometer are inputs, not the answer. So for a candidate f the record's
+sits on a line; where the lines merge, the acceleration's weighting lifts the upper one. On
+a synthetic survey about 10 m/s (11 passes at 5-15 m/s, tests/test_driveby_matched.py) the
+averaged spectrum's peak sits +4.4 % above f for a 30 + 30 m girder's mode at 2.98 Hz and
++1.0 % for a 25 m beam's at 2.52 Hz; on the simulated beam without sensor noise the smooth
+road's survey reads +0.91 % and class A's +2.47 % (the road-driven forcing adds to the
+weighting: docs/driveby.md, "The matched survey").
+
+But the shape and each pass's speed are known: the bridge's geometry and the vehicle's
+speedometer are inputs, not the answer. So for a candidate f the record's
 expected form is known up to an amplitude and a phase, the span of
 
     g_c(t) = d^2/dt^2 [phi(x(t)) cos(w t)],    g_s(t) = d^2/dt^2 [phi(x(t)) sin(w t)],
 
 and the least-squares projection of the record on that span, E(f) = b^T G^-1 b (b the record's
 products with g_c and g_s, G their Gram matrix), is the share of the record the mode at f
-explains: the matched filter of a sinusoid of unknown phase in white noise (Kay 1998,
-"Fundamentals of Statistical Signal Processing: Detection Theory", sect. 7.6, the generalized
-likelihood ratio of a known signal shape of unknown amplitude and phase). It peaks at the
+explains: the generalized likelihood ratio statistic of a signal of known form and unknown
+amplitude and phase in white noise, a linear model's projection (Kay 1998, "Fundamentals of
+Statistical Signal Processing, Vol. II: Detection Theory", Prentice Hall, ch. 7, deterministic
+signals with unknown parameters). It peaks at the
 mode's f, not at a line, because the demodulation by phi folds the two lines back onto f. The
 residual of two contact points keeps the form: front(t) minus rear(t + tau) is
 d^2/dt^2 [phi(x(t)) (q(t) - q(t + tau))], one sinusoid at f times phi at the front tyre's x.

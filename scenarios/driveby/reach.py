@@ -6,7 +6,10 @@ The run on fresh roads: the configuration ``floor.best_configuration`` finds (a 
 and N passes, the passes at the study's speed factors in turn), without other traffic, on
 roughness samples the study did not use (``REACH_SAMPLES``: other road seeds of each class),
 every signal and method of the study; the residual's averaged spectrum is the method it is
-chosen for. A flagged result is a failure, as in the study.
+chosen for. Beside it, the study's surveys (``survey``: the plain average and the matched
+stack) at every nominal speed of the rough-road target on the same fresh roads
+(``survey_reach_rows``): what they give on roads the study did not judge them on. A flagged
+result is a failure, as in the study.
 """
 
 from __future__ import annotations
@@ -73,6 +76,30 @@ def reach_rows(bridge, speed: float, passes: int, settings, progress=None, senso
     return out
 
 
+def survey_reach_rows(bridge, settings, progress=None) -> list[dict]:
+    """The rows (``REACH_COLUMNS``, mode 1) of the surveys (``study.run_survey``: ``settings.survey``
+    passes about each nominal speed of ``settings`` up to the rough-road target's top speed, no
+    other traffic) over ``bridge`` by each of its survey sensors, on the fresh roads of the
+    target's classes (``REACH_SAMPLES``): the plain survey's and the matched stack's."""
+    from .study import run_survey
+
+    out = []
+    speeds = [v for v in settings.speeds if v <= ROUGH_TARGET["speed"]]
+    for sensor in settings.survey_sensors(bridge.name):
+        for speed in speeds:
+            for road in ROUGH_TARGET["roads"]:
+                for sample in REACH_SAMPLES:
+                    rows = run_survey(bridge, road, sample, speed, False, sensor, settings, settings.survey)
+                    common = {"bridge": bridge.name, "road": road, "sample": sample, "speed [m/s]": speed,
+                              "passes": settings.survey, "sensor": sensor}  # fmt: skip
+                    out += [{**common, **{c: r[c] for c in REACH_COLUMNS if c in r}} for r in rows if r["mode"] == 1]
+                    if progress is not None:
+                        where = f"{bridge.name}, {road_label(road)}, sample {sample}"
+                        what = f"survey of {settings.survey} passes about {speed:g} m/s"
+                        progress(f"fresh road: {where}, {what}, {sensor}")
+    return out
+
+
 def reach_scores(rows, bridge: str, method: str = "peak-average", sensor: str = DEFAULT_SENSOR):
     """(median, worst abs(error) [-] with flagged results failed, share flagged [-], results) of
     ``method`` on the residual in the run on fresh roads of ``bridge`` by ``sensor``."""
@@ -103,6 +130,7 @@ def run_floor(study_rows, settings, progress=None) -> tuple[list[dict], list[dic
         for sensor in settings.survey_sensors(bridge.name):
             if sensor != DEFAULT_SENSOR:
                 reach += reach_rows(bridge, min(settings.speeds), SURVEY_PASSES, settings, progress, sensor)
+        reach += survey_reach_rows(bridge, settings, progress)
     return table, reach
 
 
@@ -144,7 +172,7 @@ def floor_lines(table, reach) -> list[str]:
             f"| {_pct(r['error_median [-]'])} / {_pct(r['error_worst [-]'])} | {100 * r['flagged [-]']:.0f} "
             f"| {r['road_over_noise [-]']:.2f} | {takes} | {fresh} |"
         )
-    return lines + other_sensor_lines(reach)
+    return lines + other_sensor_lines(reach) + fresh_survey_lines(reach)
 
 
 def other_sensor_lines(reach) -> list[str]:
@@ -163,6 +191,29 @@ def other_sensor_lines(reach) -> list[str]:
             lines.append(f"| {bridge} | {sensor} | {road} | {int(on[0]['passes'])} at {on[0]['speed [m/s]']:g} m/s "
                          f"| {_pct(med)} / {_pct(worst)} ({_pct(aside[0])} / {_pct(aside[1])}), "
                          f"{round(flagged * count)} of {count} |")  # fmt: skip
+    return lines
+
+
+def fresh_survey_lines(reach) -> list[str]:
+    """The surveys on fresh roads (``survey_reach_rows``), per bridge, sensor vehicle, nominal
+    speed and survey method: classes A and B together, flagged results failed (flags aside in
+    brackets), and how many were flagged."""
+    from .summary import SURVEY_METHODS
+
+    on = [x for x in reach if x["method"] in SURVEY_METHODS]
+    if not on:
+        return []
+    lines = ["", "| bridge | sensor vehicle | nominal speed [m/s] | method | classes A and B on fresh roads: median / "
+             "worst [%] (flags aside), flagged |", "|---|---|---|---|---|"]  # fmt: skip
+    for bridge, sensor in dict.fromkeys((x["bridge"], x["sensor"]) for x in on):
+        for speed in sorted({x["speed [m/s]"] for x in on if (x["bridge"], x["sensor"]) == (bridge, sensor)}):
+            for method in SURVEY_METHODS:
+                at = [x for x in on if (x["bridge"], x["sensor"], x["speed [m/s]"]) == (bridge, sensor, speed)]
+                med, worst, flagged, count = reach_scores(at, bridge, method, sensor)
+                aside = reach_scores([{**x, "flag": "ok"} for x in at], bridge, method, sensor)
+                cells = f"{_pct(med)} / {_pct(worst)} ({_pct(aside[0])} / {_pct(aside[1])})"
+                lines.append(f"| {bridge} | {sensor} | {speed:g} | {method} | {cells}, {round(flagged * count)} of "
+                             f"{count} |")  # fmt: skip
     return lines
 
 
