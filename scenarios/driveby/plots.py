@@ -59,7 +59,7 @@ def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=Non
         ax.semilogy(speeds, np.where(failed, np.nan, e), marker="o", ms=3, label=s.method_label(key), **_style(k))
         ax.plot(speeds[failed], np.full(failed.sum(), FAILED_AT), "x", color=_style(k)["color"])
     ax.axhline(2.0, color="k", ls=":", lw=0.8)
-    ax.set_ylim(0.05, FAILED_AT * 1.3)
+    ax.set_ylim(0.01, FAILED_AT * 1.3)
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel("median |error| of mode 1 [%]")
     ax.set_title(f"road {road}")

@@ -66,18 +66,22 @@ def method_scores(rows) -> dict:
 
 def rough_target(rows, bridge: str) -> dict:
     """The best (signal, method, sensor) on the rough-road target's rows of ``bridge`` (mode 1, no other
-    traffic, classes A and B, speeds up to 10 m/s): by median, then worst; with its scores and
-    whether it meets the target."""
+    traffic, classes A and B, speeds up to 10 m/s): one that meets the target if any does, then
+    by median, then worst; with its scores and whether it meets the target."""
     t = ROUGH_TARGET
     on = select(rows, bridge=bridge, mode=1, traffic=False, road=t["roads"])
     picked = [r for r in on if r["speed [m/s]"] <= t["speed"]]
     scores = method_scores(picked)
     if not scores:
         return {}
-    best = min(scores, key=lambda sm: (scores[sm][0], scores[sm][1]))
+
+    def met(sm) -> bool:
+        return scores[sm][0] <= t["median"] and scores[sm][1] <= t["worst"]
+
+    best = min(scores, key=lambda sm: (not met(sm), scores[sm][0], scores[sm][1]))
     median, worst, flagged, n = scores[best]
     return {"signal": best[0], "method": best[1], "sensor": best[2], "median": median, "worst": worst,
-            "flagged": flagged, "n": n, "met": median <= t["median"] and worst <= t["worst"]}  # fmt: skip
+            "flagged": flagged, "n": n, "met": met(best)}  # fmt: skip
 
 
 def smooth_target(rows, bridge: str) -> dict:
