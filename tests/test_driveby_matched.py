@@ -107,3 +107,106 @@ def test_matched_is_a_registered_method_that_stacks_passes():
     assert MATCHED_METHOD in METHODS
     with pytest.raises(ValueError, match="method"):
         identify_flagged(np.zeros(500), FS, [(2.0, 3.0)], method=MATCHED_METHOD)
+
+
+#: The two bridges of the docs' table of where the bias comes from: (f [Hz], half-wave [m], half-waves).
+CAUSES = {"beam": (2.5164, 25.0, 1), "girder_30_30": (2.98002, 30.0, 2)}
+
+
+def _bias(records, f, band, shape, matched=True):
+    """[%] the plain survey's and (if ``matched``) the matched stack's error on ``records``."""
+    fa, aa, _ = average_spectrum([x for x, _, _ in records], FS, [band])
+    inside = (fa >= band[0]) & (fa <= band[1])
+    survey_ = 100 * (fa[inside][np.argmax(aa[inside])] / f - 1)
+    if not matched:
+        return f"{survey_:+.2f} / -"
+    return f"{survey_:+.2f} / {100 * (identify_matched(records, FS, band, shape, warn=False).frequency / f - 1):+.2f}"
+
+
+def model_cause_lines() -> list[str]:
+    """The model rows of docs/driveby.md's table 'Where the survey's bias comes from'."""
+    cells = {"displacement": [], "acceleration": [], "damped": []}
+    for f, half_wave, half_waves in CAUSES.values():
+        shape, band = sine_shape(half_wave, half_waves), (f / 1.25, f * 1.25)
+        displacement = []
+        for c in speed_factors(11):
+            t = np.arange(int(half_wave * half_waves / (10.0 * c) * FS)) / FS
+            displacement.append((np.sin(np.pi * 10.0 * c * t / half_wave) * np.cos(2 * np.pi * f * t + 0.3), None, 0))
+        cells["displacement"].append(_bias(displacement, f, band, shape, matched=False))
+        cells["acceleration"].append(_bias(survey(f, 10.0, shape), f, band, shape))
+        cells["damped"].append(_bias(survey(f, 10.0, shape, zeta=0.02), f, band, shape))
+    names = {"displacement": "model: the displacement sin(pi v t / L_k) cos(2 pi f t), no noise",
+             "acceleration": "model: its acceleration (`split.moving_mode`), no noise",
+             "damped": "model: the acceleration with 2 % damping, no noise"}  # fmt: skip
+    return [f"| {names[k]} | {' | '.join(v)} |" for k, v in cells.items()]
+
+
+def test_docs_quote_where_the_bias_comes_from():
+    # the model rows of the table in docs/driveby.md, 'The matched survey', made again
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "driveby.md").read_text()
+    for line in model_cause_lines():
+        assert line in text, line
+
+
+def simulated_cause_lines() -> list[str]:
+    """The simulated rows of the same table: the survey about 10 m/s of the study's car without
+    sensor noise, the plain survey's and the matched stack's mode-1 error [%]."""
+    from pathlib import Path
+
+    from scenarios.driveby.bridges import study_bridge, user_bridge
+    from scenarios.driveby.study import DriveBySettings, survey_passes, survey_road
+    from scenarios.driveby.survey import survey_rows
+
+    root = Path(__file__).resolve().parents[1]
+    bridges = [study_bridge("beam"), user_bridge(root / "docs" / "driveby" / "girder_30_30.py")]
+    settings = DriveBySettings(noise_psd=0.0)
+    names = {"smooth": "simulated: the car, no sensor noise, smooth road",
+             "A": "simulated: the car, no sensor noise, class A (roughness sample 0)"}  # fmt: skip
+    lines = []
+    for road, name in names.items():
+        cells = []
+        for b in bridges:
+            passes = survey_passes(b, survey_road(road, 0, b, 10.0), 0, 10.0, False, "two_axle_car", settings)
+            rows = {r["method"]: r for r in survey_rows(passes, b, settings) if r["mode"] == 1}
+            cells.append(" / ".join(f"{100 * rows[m]['error [-]']:+.2f}" for m in ("survey", MATCHED_METHOD)))
+        lines.append(f"| {name} | {' | '.join(cells)} |")
+    return lines
+
+
+@pytest.mark.slow  # 22 crossings of the engine, some 20 s
+def test_docs_quote_the_simulated_bias():
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "driveby.md").read_text()
+    for line in simulated_cause_lines():
+        assert line in text, line
+
+
+def test_docs_numbers_of_the_matched_survey():
+    # the numbers docs/driveby.md ("The matched survey") quotes from the committed study and the
+    # committed fresh-road run
+    import collections
+    from pathlib import Path
+
+    from scenarios.driveby.reach import REACH_FLOATS, read_rows
+    from scenarios.driveby.report import read_csv
+
+    root = Path(__file__).resolve().parents[1]
+    rows = [r for r in read_csv(root / "docs" / "driveby" / "driveby.csv") if r["method"] == MATCHED_METHOD]
+    trusted = [r for r in rows if r["flag"] == "ok"]
+    assert (len(rows), len(trusted)) == (200, 118)
+    assert max(abs(r["error [-]"]) for r in trusted) <= 0.05  # none of them more than 5 % off
+    assert max(abs(r["error [-]"]) for r in trusted if r["mode"] == 1) < 0.018  # mode 1 within 1.8 %
+    smooth = [r for r in trusted if r["mode"] == 1 and r["road"] == "smooth" and r["speed [m/s]"] <= 5]
+    assert max(abs(r["error [-]"]) for r in smooth) < 0.006  # within 0.6 % where trusted
+    fast = [r for r in trusted if r["mode"] == 1 and r["speed [m/s]"] >= 15]
+    assert max(abs(r["error [-]"]) for r in fast) < 0.015  # 15 and 20 m/s: within 1.5 %
+    fresh = [r for r in read_rows(root / "docs" / "driveby-floor" / "reach.csv", REACH_FLOATS)
+             if r["method"] == MATCHED_METHOD]  # fmt: skip
+    ok = [r for r in fresh if r["flag"] == "ok"]
+    assert (len(fresh), len(ok)) == (90, 70)
+    assert max(abs(r["error [-]"]) for r in fresh) < 0.028 + 5e-4  # 2.8 % worst, the flags set aside
+    at_10 = collections.Counter(r["flag"] for r in fresh if r["speed [m/s]"] == 10.0)
+    assert at_10 == {"ok": 14, "spread": 11, "snr+spread": 4, "snr": 1}
