@@ -16,14 +16,12 @@ from scenarios.driveby.damage import damage_zone, spans
 from scenarios.driveby.damage_locate import (
     BOOTSTRAP,
     POSITION_TOLERANCE,
-    closed_form_flexibility_change,
-    deflection_under_tyres,
-    flexibility,
     locate_profile,
     make_locator,
     profile_difference,
 )
 from scenarios.driveby.damage_profile import integrate_twice
+from scenarios.driveby.damage_zones import closed_form_flexibility_change, deflection_under_tyres, flexibility
 from scenarios.driveby.sensors import Record, SensorNoise, sensor_vehicle
 
 L, EI = BEAM["span"], BEAM["EI"]
@@ -239,3 +237,64 @@ def test_the_survey_s_drops_on_the_smooth_road_and_class_a():
     assert drops("smooth", quiet) == ([2.21, 4.74, 7.75], ["ok"] * 4)
     assert drops("smooth", noisy)[0] == [2.38, 4.92, 7.23]
     assert drops("A", quiet) == ([2.07, 5.93, 9.61], ["ok", "ok", "spread", "ok"])
+
+
+def test_deflection_under_tyres_reads_each_tyre_s_line():
+    # four tyres on two lines (y -0.75 and +0.75 m): with the change dF constant per pair of lines,
+    # c[a, b], the change under tyre j on the deck is -sum_i P_i c[line j, line i] (the tyres on
+    # the deck); the beam's one-line call is the same with one block
+    from scenarios.driveby.damage_zones import ZoneChanges
+
+    r = _record(10.0)
+    x = np.linspace(0.0, L, 11)
+    c = np.array([[1.0, 2.0], [3.0, 5.0]]) * 1e-9
+    dF = np.kron(c, np.ones((len(x), len(x))))
+    changes = ZoneChanges(x, np.array([-0.75, 0.75]), np.array([L / 2]), 1.0, dF[None])
+    lines = changes.tyre_lines(r)
+    assert lines.tolist() == [1, 0, 1, 0]
+    got = deflection_under_tyres(r, x, dF, lines)
+    loads = r.model.static_tyre_loads()
+    on = (r.tyre_x >= 0) & (r.tyre_x <= L)
+    want = -(on * loads[None, :]) @ c[lines][:, lines].T
+    assert np.allclose(got[on.all(axis=1)], want[on.all(axis=1)], rtol=1e-12, atol=0.0)
+    one = deflection_under_tyres(r, x, np.full((len(x), len(x)), 1e-9))
+    assert np.allclose(one[on.all(axis=1)], -(on @ loads)[on.all(axis=1), None] * 1e-9, rtol=1e-12)
+    with pytest.raises(ValueError, match="no line at y"):
+        changes.tyre_lines(r, lane_y=1.0)
+
+
+@pytest.mark.slow  # the paper bridge's 29 candidate zones and two reductions of 400 modes (about 25 s)
+def test_locator_finds_a_girder_loss_on_the_paper_bridge():
+    # the plate deck's path: the 18 t truck's records built from the modal models' static
+    # flexibility change (400 modes, the crossing's deck rows; not the finite-element solve the
+    # locator's templates use) of the paper bridge with 20 % of its girders' stiffness lost over
+    # 13.25-26.5 m; noise-free, found where it is (the zones' grid is 3.3125 m), its loss within
+    # 1 % (the modes left out: 2.6e-5 of the change, tests/test_bridge_damage.py)
+    from bridge_ffrf import reduce_bridge
+    from bridge_ffrf.deck import DeckInterpolator
+    from scenarios.driveby.damage import candidate_changes, weaken_girders
+    from scenarios.paper.bridge import paper_bridge
+
+    model, zone, lane = paper_bridge("pin", "WO"), (13.25, 26.5), -1.75
+    changes = candidate_changes(model, 13.25, "two_axle_truck", lane)
+    truck = sensor_vehicle("two_axle_truck").model()
+    x = changes.x
+    points = (np.tile(x, len(changes.lines)), np.repeat(changes.lines, len(x)))
+
+    def static(m):
+        r = reduce_bridge(m, n_modes=400, cache=False)
+        w, _ = DeckInterpolator(r).rows(*points).modal(r.mode_shapes)
+        return (w / (2 * np.pi * r.frequencies_hz) ** 2) @ w.T
+
+    dF = static(weaken_girders(model, 0.2, zone)) - static(model)
+    pairs = []
+    for v in SPEEDS:
+        t = np.arange(0.0, (106.0 + 5.0 + 2 * v) / v, 1 / 500.0)
+        tyre_x = -v + v * t[:, None] + np.array([ty.x for ty in truck.tyres])[None, :]
+        sound = Record(t, np.zeros((len(t), len(truck.coordinates))), truck, v, (0.0, 106.0), tyre_x)
+        contact = road_accelerations(deflection_under_tyres(sound, x, dF, changes.tyre_lines(sound, lane)), 500.0, 20.0)
+        body = vehicle_response(truck, contact, 500.0, 20.0)
+        pairs.append((sound, Record(t, body, truck, v, (0.0, 106.0), tyre_x)))
+    locator = make_locator(model, [s for s, _ in pairs], 13.25, 1.939, PSD, changes=changes, lane_y=lane)
+    found = locator.locate(locator.difference(pairs))
+    assert found.centre == pytest.approx(19.875, abs=1e-9) and found.loss == pytest.approx(0.2, rel=0.01)

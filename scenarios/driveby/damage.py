@@ -1,15 +1,19 @@
-"""Damage from drive-by: a stiffness loss over a stretch of a beam bridge, detected as a drop of
-its identified frequencies and located from the apparent profile (``damage_locate``).
+"""Damage from drive-by: a stiffness loss over a stretch of a bridge, detected as a drop of its
+identified frequencies and located from the apparent profile (``damage_locate``).
 
-The damage: EI times (1 - loss) over the zone from a quarter to a half of the first span
-(``damage_zone``; on the study's 25 m beam 6.25-12.5 m, centre 9.375 m;
-``bridges.damaged_beam``), of every beam bridge of the study (``damage_bridges``: the beam,
-beam40 and users' beam files; the paper bridge is a shell model, which ``damaged_beam`` cannot
-weaken). Each state (sound, damaged) is surveyed over the same road by the two-axle car without
-other traffic (the damaged state's survey with the sensor noise of another day:
-``DAMAGED_SURVEY``) twice: ``settings.passes`` passes about ``SPEED`` for the frequencies and
-``PROFILE_PASSES`` passes about ``PROFILE_SPEED`` for the apparent profile, the passes' speeds
-``study.speed_factors`` times the nominal one, the same in both states.
+The damage: the stiffness times (1 - loss) over the zone from a quarter to a half of the first
+span (``damage_zone``; on the study's 25 m beam 6.25-12.5 m, centre 9.375 m; on the paper bridge
+13.25-26.5 m, centre 19.875 m) of every bridge of the study (``damage_bridges``: the beams, the
+paper bridge and users' files of a beam or of a plate deck on girders): a beam's EI
+(``bridges.damaged_beam``), a plate deck's girders (``weaken_girders``: the beam elements of
+``GIRDER_SECTIONS``, every stiffness of theirs, ``bridge_ffrf.fe.damage.weakened``: a section loss;
+the deck is not weakened). Each state (sound, damaged) is surveyed over the same road by the
+bridge's sensor vehicle (``SENSORS``: the 1.3 t car on the study's beams, where it locates 10 %
+losses; the 18 t two-axle truck elsewhere, whose deflection of the heavier decks the car's noise
+swamped) without other traffic (the damaged state's survey with the sensor noise of another
+day: ``DAMAGED_SURVEY``) twice: ``settings.passes`` passes about ``SPEED`` for the frequencies
+and ``PROFILE_PASSES`` passes about ``PROFILE_SPEED`` for the apparent profile, the passes'
+speeds ``study.speed_factors`` times the nominal one, the same in both states.
 
 Frequencies: mode 1 and 2 by the residual's averaged spectrum (``runs``). The identified drop of
 mode n is (f_sound - f_damaged) / f_sound of the identified frequencies, against the true drop
@@ -46,10 +50,12 @@ import dataclasses
 import numpy as np
 
 from bridge_ffrf import reduce_bridge
+from bridge_ffrf.fe.damage import weakened
 
 from .bridges import BEAMS, beam_model, damaged_beam, from_modal, user_model
 from .damage_locate import BOOTSTRAP, POSITION_TOLERANCE, make_locator
 from .damage_profile import profile_curves
+from .damage_zones import ZoneChanges, zone_changes
 from .identify import search_bands
 from .quality import COVERAGE
 from .runs import group_rows
@@ -76,9 +82,17 @@ DROP_TOLERANCE = 0.25
 DRAWS = 10
 #: The first seed of those draws (far from the study's, ``study.noise_seed``, and the locator's).
 FREQUENCY_SEED = 4_000_000_000
+#: The paper bridge of the damage study (``scenarios.paper.paper_bridge``'s bearings and case):
+#: the drive-by study's (``bridges.study_bridge``).
+PAPER_BRIDGE = ("pin", "WO")
+#: The beam sections a plate deck's damage weakens: the girders (``bridge_ffrf.girder_bridge``'s names).
+GIRDER_SECTIONS = ("girder", "girder_pier")
+#: The sensor vehicle of the damage study per bridge; ``DEFAULT_SENSOR`` on the others.
+SENSORS = {"beam": "two_axle_car", "beam40": "two_axle_car"}
+DEFAULT_SENSOR = "two_axle_truck"
 DAMAGE_COLUMNS = (
-    "bridge", "road", "loss", "mode", "f_sound [Hz]", "f_damaged [Hz]", "drop_true [-]", "drop_identified [-]",
-    "drop_uncertainty [-]", "spread [-]", "flag", "detected", "drop_sd_mc [-]",
+    "bridge", "road", "loss", "sensor", "mode", "f_sound [Hz]", "f_damaged [Hz]", "drop_true [-]",
+    "drop_identified [-]", "drop_uncertainty [-]", "spread [-]", "flag", "detected", "drop_sd_mc [-]",
     "drop_within_mc [-]", "x_true [m]", "x_identified [m]", "x_low [m]", "x_high [m]", "x_error [m]", "x_flag",
     "located", "loss_identified [-]", "loss_uncertainty [-]", "located_share_mc [-]", "silent_share_mc [-]",
     "x_error_p95_mc [m]", "loss_mean_mc [-]", "loss_sd_mc [-]", "x_cawley_adams [m]",
@@ -114,8 +128,8 @@ def locate(drop1: float, drop2: float, length: float, span: float = SPAN) -> flo
 
 
 def spans(model) -> np.ndarray:
-    """[m] the span lengths of a beam model, between its supports along x."""
-    x = np.sort([model.node_xyz[s.node, 0] for s in model.supports])
+    """[m] the span lengths of a bridge model, between its support lines along x."""
+    x = np.unique(np.round([model.node_xyz[s.node, 0] for s in model.supports], 9))
     return np.diff(x)
 
 
@@ -127,25 +141,64 @@ def damage_zone(model) -> tuple[float, float]:
 
 
 def damage_bridges(settings) -> list[tuple[str, object]]:
-    """(name, sound ``BridgeModel``) of every beam bridge of ``settings`` (module docstring): its
-    named beams and the bridge files that define a beam model."""
-    out = [(name, beam_model(name)) for name in settings.bridges if name in BEAMS]
+    """(name, sound ``BridgeModel``) of every bridge of ``settings`` (module docstring): its named
+    beams, the paper bridge and the bridge files that define a beam model or a plate deck on
+    girders (``GIRDER_SECTIONS``)."""
+    from pathlib import Path
+
+    out = []
+    for name in settings.bridges:
+        if name in BEAMS:
+            out.append((name, beam_model(name)))
+        elif name == "paper":
+            from ..paper.bridge import paper_bridge
+
+            out.append((name, paper_bridge(*PAPER_BRIDGE)))
     for path in settings.bridge_files:
         model = user_model(path)
-        if len(model.shell_nodes) == 0 and len(model.beam_nodes) > 0:
-            from pathlib import Path
-
+        beam = len(model.shell_nodes) == 0 and len(model.beam_nodes) > 0
+        if beam or set(GIRDER_SECTIONS) & set(model.beam_section):
             out.append((Path(path).stem, model))
     return out
 
 
-def _runs(bridge, road, speed: float, passes: int, settings) -> list:
-    """(scenario, result) of each pass of a survey of ``passes`` passes about ``speed`` [m/s], noise-free."""
+def sensor_of(name: str) -> str:
+    """The sensor vehicle of the damage study on bridge ``name`` (``SENSORS``)."""
+    return SENSORS.get(name, DEFAULT_SENSOR)
+
+
+def weaken_girders(model, loss: float, zone):
+    """``model`` with the stiffness of its girders (``GIRDER_SECTIONS``) over ``zone`` [m] times
+    (1 - ``loss``) (``bridge_ffrf.fe.damage.weakened``): a loss of the girders' section."""
+    return weakened(model, loss, zone, [s for s in GIRDER_SECTIONS if s in set(model.beam_section)])
+
+
+def candidate_changes(model, length: float, sensor: str, lane_y: float) -> ZoneChanges:
+    """The flexibility change of every candidate zone of ``length`` [m] (``damage_locate.zone_changes``):
+    on a beam its nodes, on a plate deck the lines of the ``sensor`` vehicle's tyres about ``lane_y`` [m]
+    with the girders weakened (``weaken_girders``)."""
+    if len(model.shell_nodes) == 0:
+        return zone_changes(model, length)
+    from .sensors import sensor_vehicle
+
+    tyres = sorted({t.y for t in sensor_vehicle(sensor).model().tyres})
+    return zone_changes(model, length, weaken_girders, lane_y + np.array(tyres))
+
+
+def damaged(model, loss: float, zone):
+    """The damaged model of the study: a beam's EI (``bridges.damaged_beam``), a plate deck's
+    girders (``weaken_girders``), times (1 - ``loss``) over ``zone`` [m]."""
+    return damaged_beam(model, loss, zone) if len(model.shell_nodes) == 0 else weaken_girders(model, loss, zone)
+
+
+def _runs(bridge, road, speed: float, passes: int, settings, sensor: str) -> list:
+    """(scenario, result) of each pass of a survey of ``passes`` passes about ``speed`` [m/s] by
+    ``sensor``, noise-free."""
     from .passes import crossing, run_pass
 
     out = []
     for factor in speed_factors(passes):
-        sc = crossing(bridge, "two_axle_car", speed * factor, road, None, settings.step_size)
+        sc = crossing(bridge, sensor, speed * factor, road, None, settings.step_size)
         out.append((sc, run_pass(sc)))
     return out
 
@@ -185,12 +238,12 @@ def _frequency_draws(bridge, road, runs, settings, seed: int, draws: int) -> np.
     return np.array(out)
 
 
-def _state(model, road, settings, survey: int, n_modes: int) -> dict:
+def _state(model, road, settings, survey: int, n_modes: int, sensor: str) -> dict:
     """One state's survey: its frequency rows (``runs.group_rows``, the study's noise seeds), its
     true frequencies [Hz], its frequencies under fresh noise (``DRAWS``: ``_frequency_draws``),
     and its profile survey's records, noise-free and with the study's noise."""
     bridge = from_modal(model.name, reduce_bridge(model, n_modes=n_modes))
-    runs = _runs(bridge, road, SPEED, settings.passes, settings)
+    runs = _runs(bridge, road, SPEED, settings.passes, settings, sensor)
     records = _records(runs, settings.noise_psd, [noise_seed(survey, SPEED, p) for p in range(len(runs))])
     # the residual's rows alone (the others are not used here; its rows do not depend on them)
     passes = [
@@ -199,7 +252,7 @@ def _state(model, road, settings, survey: int, n_modes: int) -> dict:
     bands = search_bands(bridge.true_hz, settings.band_width)
     rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves, settings.tolerance,
                       settings.outlier_level)  # fmt: skip
-    profile = _runs(bridge, road, PROFILE_SPEED, PROFILE_PASSES, settings)
+    profile = _runs(bridge, road, PROFILE_SPEED, PROFILE_PASSES, settings, sensor)
     seeds = [noise_seed(survey, PROFILE_SPEED, p) for p in range(PROFILE_PASSES)]
     seed = FREQUENCY_SEED + 100_000_000 * survey
     return {"rows": rows, "true_hz": bridge.true_hz,
@@ -235,10 +288,12 @@ def _drop_rows(sound: dict, damaged: dict) -> list[dict]:
     return out
 
 
-def _location(model, zone, sound: dict, damaged: dict, settings, drops) -> tuple[dict, dict]:
-    """The location columns of one damaged state (``_state``), and its profile curves (``profile_curves``)."""
+def _location(model, zone, sound: dict, damaged: dict, settings, drops, changes, lane_y) -> tuple[dict, dict]:
+    """The location columns of one damaged state (``_state``), and its profile curves
+    (``profile_curves``), from the candidate zones' ``changes`` (``candidate_changes``)."""
     length = zone[1] - zone[0]
-    locator = make_locator(model, sound["clean"], length, sound["true_hz"][0], settings.noise_psd, BOOTSTRAP + DRAWS)
+    locator = make_locator(model, sound["clean"], length, sound["true_hz"][0], settings.noise_psd, BOOTSTRAP + DRAWS,
+                           changes=changes, lane_y=lane_y)  # fmt: skip
     pairs = list(zip(sound["measured"], damaged["measured"], strict=True))
     found = locator.locate(locator.difference(pairs))
     x_true = float(np.mean(zone))
@@ -253,7 +308,7 @@ def _location(model, zone, sound: dict, damaged: dict, settings, drops) -> tuple
            "x_error_p95_mc [m]": mc["x_error_p95"],
            "loss_mean_mc [-]": mc["loss_mean"], "loss_sd_mc [-]": mc["loss_sd"],
            "x_cawley_adams [m]": locate(*drops, length, span) if single else float("nan")}  # fmt: skip
-    return out, profile_curves(model, pairs, found, sound["true_hz"][0])
+    return out, profile_curves(changes, pairs, found, sound["true_hz"][0], lane_y=lane_y)
 
 
 def run_damage(settings, roads=ROADS, losses=LOSSES, progress=None, bridges=None) -> list[dict]:
@@ -265,21 +320,23 @@ def run_damage(settings, roads=ROADS, losses=LOSSES, progress=None, bridges=None
     out = []
     for name, model in damage_bridges(settings) if bridges is None else bridges:
         n_modes = 6 if name in BEAMS else settings.paper_modes
-        zone = damage_zone(model)
+        zone, sensor = damage_zone(model), sensor_of(name)
+        probe = from_modal(model.name, reduce_bridge(model, n_modes=n_modes))
+        lane_y = probe.modal.lanes[probe.sensor_lane][0] if probe.sensor_lane else 0.0
+        changes = candidate_changes(model, zone[1] - zone[0], sensor, lane_y)
         for road_name in roads:
-            probe = from_modal(model.name, reduce_bridge(model, n_modes=n_modes))
             road = make_road(road_name, 0, probe, SPEED * min(speed_factors(settings.passes)))
-            sound = _state(model, road, settings, 0, n_modes)
+            sound = _state(model, road, settings, 0, n_modes, sensor)
             for loss in losses:
-                damaged = _state(damaged_beam(model, loss, zone), road, settings, DAMAGED_SURVEY, n_modes)
-                found = _drop_rows(sound, damaged)
-                drops = [r["drop_identified [-]"] for r in found]
-                where, curves = _location(model, zone, sound, damaged, settings, drops)
-                common = {"bridge": name, "road": road_name, "loss": loss, **where}
-                out += [{**common, **r} for r in found]
+                found = _state(damaged(model, loss, zone), road, settings, DAMAGED_SURVEY, n_modes, sensor)
+                rows = _drop_rows(sound, found)
+                drops = [r["drop_identified [-]"] for r in rows]
+                where, curves = _location(model, zone, sound, found, settings, drops, changes, lane_y)
+                common = {"bridge": name, "road": road_name, "loss": loss, "sensor": sensor, **where}
+                out += [{**common, **r} for r in rows]
                 out[-2]["profile"] = curves
                 if progress is not None:
-                    progress(f"damage: {name}, {road_label(road_name)}, {100 * loss:g} % loss of EI")
+                    progress(f"damage: {name}, {road_label(road_name)}, {100 * loss:g} % loss of stiffness, {sensor}")
     return out
 
 

@@ -29,9 +29,16 @@ it drove, so x and L - x are told apart.
 
 How well: the sensor noise (another survey, independent of the first) is what is left in the
 difference. Its effect on the answer is found by a parametric bootstrap (Efron & Tibshirani
-1993, "An Introduction to the Bootstrap", ch. 6): the fitted difference plus ``BOOTSTRAP``
+1993, "An Introduction to the Bootstrap", ch. 6): the fitted zone's template plus ``BOOTSTRAP``
 fresh draws of the accelerometers' known noise (two surveys' worth), each located again; the
-95 % interval of those centres and the standard deviation of their losses. A location is
+95 % interval of those centres and the standard deviation of their losses. The template's
+amplitude there is not the fitted one: the search over the candidates picks the one the noise
+helps most, so the fitted amplitude is inflated where the noise is comparable with the change,
+and a bootstrap about it is too sure (on the 30+30 m girder with a car, unflagged locations
+that fresh surveys did not reproduce). The bootstrap's amplitude is the one whose square sum is
+what the best candidate explains less the median of what it explains of noise alone (the
+search's own gain; the bootstrap's draws without a loss): fewer true locations pass at low
+signal-to-noise, and fewer wrong ones (docs/driveby.md). A location is
 flagged ``"location uncertain"`` where the interval reaches beyond ``POSITION_TOLERANCE`` of the
 span (the issue's L / 8) from the centre found, and the loss is flagged ``"no loss found"``
 where the best candidate explains no more of the difference than the best one explains of noise
@@ -48,14 +55,13 @@ import numpy as np
 from bridge_ffrf import validation as v
 
 from .contact import contact_accelerations, road_accelerations
+from .damage_zones import REFERENCE_LOSS, ZoneChanges, deflection_under_tyres, zone_changes
 from .sensors import SensorNoise
 
 #: The low-pass of the difference, a share of the bridge's first frequency [-] (ours: below the
 #: first mode, where the bridge follows the vehicle quasi-statically; on the 25 m beam at 5 m/s
 #: 1 and 2 Hz located a 30 % loss alike, 3 Hz, above the 2.5 Hz mode, worse: docs/driveby.md).
 LOWPASS_SHARE = 0.6
-#: The loss [-] of the candidate zones' templates (the fit scales them).
-REFERENCE_LOSS = 0.2
 #: Noise draws of the bootstrap [-].
 BOOTSTRAP = 40
 #: The percentile [%] of the best fit's share on noise alone (the bootstrap's draws, no loss) that a
@@ -68,62 +74,6 @@ BANK_SEED = 3_000_000_000
 KEEP_PER_CYCLE = 10
 #: The position's tolerance, a share of the span [-] (the issue's damage target: within L / 8).
 POSITION_TOLERANCE = 1 / 8
-
-
-def _deck_nodes(model):
-    """Indices [-] and x [m] of the beam nodes of a ``beam_bridge`` model, along x."""
-    if len(model.beam_nodes) == 0 or len(getattr(model, "shell_nodes", ())) > 0:
-        raise ValueError(f"flexibility: {model.name!r} is not a beam model (bridge_ffrf.beam_bridge)")
-    nodes = np.unique(model.beam_nodes)
-    x = model.node_xyz[nodes, 0]
-    order = np.argsort(x)
-    return nodes[order], x[order]
-
-
-def flexibility(model) -> tuple[np.ndarray, np.ndarray]:
-    """(x [m] of the deck nodes, F [m/N]): F[i, j] the upward deflection at node i under a unit
-    upward load at node j, of a beam model's finite elements."""
-    import scipy.sparse.linalg as spla
-
-    from bridge_ffrf.fe.assembly import assemble
-
-    nodes, x = _deck_nodes(model)
-    system = assemble(model)
-    lu = spla.splu((system.T.T @ system.K @ system.T).tocsc())
-    load = np.zeros((model.n_dofs, len(nodes)))
-    load[6 * nodes + 2, np.arange(len(nodes))] = 1.0
-    u = system.T @ lu.solve(np.asarray(system.T.T @ load))
-    return x, u[6 * nodes + 2, :]
-
-
-def closed_form_flexibility_change(x, span: float, EI: float, loss: float, zone, points: int = 2001) -> np.ndarray:
-    """dF [m/N] of the module docstring at the points ``x`` [m] (every pair) of a simply supported
-    beam of ``span`` [m] and bending stiffness ``EI`` [N m^2] that lost ``loss`` of it over ``zone``
-    (the integral by the trapezoid rule over ``points`` points)."""
-    x = np.asarray(x, float)
-    s = np.linspace(zone[0], zone[1], points)
-
-    def moment(at):  # (n_x, n_s): the moment at s under a unit load at x
-        a, b = at[:, None], s[None, :]
-        return np.where(b <= a, b * (span - a), a * (span - b)) / span
-
-    m = moment(x)
-    return loss / (1 - loss) / EI * np.trapezoid(m[:, None, :] * m[None, :, :], s, axis=-1)
-
-
-def deflection_under_tyres(record, x, dF) -> np.ndarray:
-    """(n, n_tyres) [m]: the change of the static deflection under each tyre of ``record`` from
-    every tyre's static load (module docstring), ``dF`` [m/N] on the nodes ``x`` [m]."""
-    from scipy.interpolate import RegularGridInterpolator
-
-    loads = record.model.static_tyre_loads()
-    grid = RegularGridInterpolator((x, x), dF, bounds_error=False, fill_value=0.0)
-    tx = record.tyre_x
-    out = np.zeros_like(tx)
-    for j in range(tx.shape[1]):
-        for i in range(tx.shape[1]):
-            out[:, j] -= loads[i] * grid(np.column_stack([tx[:, j], tx[:, i]]))
-    return out
 
 
 def profile_difference(sound, damaged, f_low: float) -> np.ndarray:
@@ -154,15 +104,6 @@ class ProfileLocation:
     loss: float
     u_loss: float
     flag: str
-
-
-def candidate_centres(span: float, length: float, step: float) -> np.ndarray:
-    """[m] the centres of zones of ``length`` [m] that fit on the ``span`` [m], ``step`` [m] apart."""
-    v.positive("candidate_centres", "length", length, "m")
-    if length >= span:
-        raise ValueError(f"candidate_centres: length {length:g} m must be below the span {span:g} m")
-    n = int(np.floor((span - length) / step + 1e-9)) + 1
-    return length / 2 + step * np.arange(n)
 
 
 def _loss(amplitude: float) -> float:
@@ -211,12 +152,14 @@ class Locator:
         (k,), (amplitude,), (explained,) = self._fit(data)
         t = self.templates[k]
         boot = self.noise[:BOOTSTRAP]
-        found = self.centres[self._fit(amplitude * t[None, :] + boot)[0]]
+        null = self._fit(boot)[2]  # the share noise alone explains at its best-fitting candidate
+        centred = np.sqrt(max(explained - np.median(null), 0.0) / (t @ t))  # less the search's own gain
+        found = self.centres[self._fit(centred * t[None, :] + boot)[0]]
         u_amplitude = float(np.std(boot @ t / (t @ t), ddof=1))  # the amplitude's error at the zone found
         lo, hi = np.percentile(found, [2.5, 97.5])
         loss = _loss(amplitude)
         u = u_amplitude * abs(_loss(amplitude + 1e-6) - _loss(amplitude - 1e-6)) / 2e-6  # GUM 5.1.2, linearised
-        flags = [] if explained > np.percentile(self._fit(boot)[2], NULL_LEVEL) else ["no loss found"]
+        flags = [] if explained > np.percentile(null, NULL_LEVEL) else ["no loss found"]
         if max(hi - self.centres[k], self.centres[k] - lo) > POSITION_TOLERANCE * self.span:
             flags.append("location uncertain")
         return ProfileLocation(float(self.centres[k]), self.length, (float(lo), float(hi)), float(amplitude), loss, u,
@@ -237,26 +180,29 @@ class Locator:
                 "loss_sd": float(np.std(losses, ddof=1))}  # fmt: skip
 
 
-def make_locator(model, records, length: float, f1: float, noise_psd: float, draws: int = BOOTSTRAP, seed=BANK_SEED):
-    """The ``Locator`` of a beam ``model`` for surveys of ``records``' speeds and paths (the sound
-    survey's; one record per speed): zones of ``length`` [m], the low-pass ``LOWPASS_SHARE`` of
-    the first frequency ``f1`` [Hz], ``draws`` (at least ``BOOTSTRAP``) draws of two surveys' noise
-    of the one-sided PSD ``noise_psd`` [(m/s^2)^2/Hz] from the seeds ``seed``, ``seed + 1``, ..."""
-    from .bridges import damaged_beam
-
+def make_locator(model, records, length: float, f1: float, noise_psd: float, draws: int = BOOTSTRAP, seed=BANK_SEED,
+                 changes: ZoneChanges | None = None, lane_y: float = 0.0):  # fmt: skip
+    """The ``Locator`` of a bridge ``model`` for surveys of ``records``' speeds and paths (the
+    sound survey's; one record per speed): zones of ``length`` [m] (``changes``, by default a
+    beam's ``zone_changes``; the tyres' lines about ``lane_y`` [m]), the low-pass
+    ``LOWPASS_SHARE`` of the first frequency ``f1`` [Hz], ``draws`` (at least ``BOOTSTRAP``)
+    draws of two surveys' noise of the one-sided PSD ``noise_psd`` [(m/s^2)^2/Hz] from the seeds
+    ``seed``, ``seed + 1``, ..."""
     f_low = LOWPASS_SHARE * v.positive("make_locator", "f1", f1, "Hz")
     v.integer("make_locator", "draws", draws, low=BOOTSTRAP)
     if not records:
         raise ValueError("make_locator: records must hold at least one record")
-    x, f0 = flexibility(model)
+    changes = zone_changes(model, length) if changes is None else changes
+    if not np.isclose(changes.length, length):
+        raise ValueError(f"make_locator: changes are of zones of {changes.length:g} m, not {length:g} m")
+    x = changes.x
     span = float(x[-1] - x[0])
-    centres = x[0] + candidate_centres(span, length, float(np.min(np.diff(x))))
     stride = max(1, int(records[0].fs / (KEEP_PER_CYCLE * f_low)))
-    probe = Locator(centres, float(length), span, f_low, stride, np.zeros((0, 0)), np.zeros((0, 0)))
+    probe = Locator(changes.centres, float(length), span, f_low, stride, np.zeros((0, 0)), np.zeros((0, 0)))
     templates = []
-    for c in centres:
-        dF = flexibility(damaged_beam(model, REFERENCE_LOSS, (c - length / 2, c + length / 2)))[1] - f0
-        parts = [probe._keep(r, road_accelerations(deflection_under_tyres(r, x, dF), r.fs, f_low)) for r in records]
+    for dF in changes.changes:
+        parts = [probe._keep(r, road_accelerations(deflection_under_tyres(r, x, dF, changes.tyre_lines(r, lane_y)),
+                                                   r.fs, f_low)) for r in records]  # fmt: skip
         templates.append(np.concatenate(parts))
     noise = []
     for b in range(draws):
@@ -265,7 +211,7 @@ def make_locator(model, records, length: float, f1: float, noise_psd: float, dra
             n = SensorNoise(2 * noise_psd, seed=seed + len(records) * b + k).sample(r.accelerations.shape, r.fs)
             parts.append(probe._keep(r, contact_accelerations(r.model, n, r.fs, f_low)))
         noise.append(np.concatenate(parts))
-    return Locator(centres, float(length), span, f_low, stride, np.array(templates), np.array(noise))
+    return Locator(changes.centres, float(length), span, f_low, stride, np.array(templates), np.array(noise))
 
 
 def locate_profile(model, pairs, length: float, f1: float, noise_psd: float) -> ProfileLocation:

@@ -4,6 +4,8 @@ marked, a panel per road (columns) and loss (rows), one figure per bridge."""
 
 from __future__ import annotations
 
+from .damage import PROFILE_PASSES, PROFILE_SPEED
+
 
 def plot_profile_change(row, ax=None):
     """One (bridge, road, loss)'s curves [mm] along the deck [m]: the measured change, the
@@ -19,7 +21,7 @@ def plot_profile_change(row, ax=None):
     ax.plot(c["x"], 1e3 * c["measured"], color="tab:blue", lw=1.0, label="measured (damaged - sound)")
     ax.plot(c["x"], 1e3 * c["fitted"], color="k", lw=1.2, label="fitted zone's static change")
     flag = "" if row["x_flag"] == "ok" else f" ({row['x_flag']})"
-    ax.set_title(f"{row['road']}, {100 * row['loss']:g} % of EI: x {row['x_identified [m]']:.3g} m{flag}", fontsize=8)
+    ax.set_title(f"{row['road']}, {100 * row['loss']:g} % loss: x {row['x_identified [m]']:.3g} m{flag}", fontsize=8)
     ax.set_xlabel("front axle at x [m]", fontsize=8)
     ax.set_ylabel("change [mm]", fontsize=8)
     ax.grid(True, alpha=0.3)
@@ -45,7 +47,8 @@ def write_damage_figures(damage, out) -> list:
             plot_profile_change(r, axes[losses.index(r["loss"])][roads.index(r["road"])])
         handles, labels = axes[0][0].get_legend_handles_labels()
         fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8)
-        fig.suptitle(f"{bridge}: the apparent profile's change (damaged minus sound survey), 5 passes about 10 m/s")
+        fig.suptitle(f"{bridge}: the apparent profile's change (damaged minus sound survey), {PROFILE_PASSES} passes "
+                     f"about {PROFILE_SPEED:g} m/s of the {rows[0]['sensor']}")  # fmt: skip
         fig.tight_layout(rect=(0, 0.04, 1, 0.97))
         check_labelled(fig)
         path = out / f"damage_{bridge}.png"

@@ -8,14 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .damage_locate import (
-    LOWPASS_SHARE,
-    REFERENCE_LOSS,
-    ProfileLocation,
-    deflection_under_tyres,
-    flexibility,
-    profile_difference,
-)
+from .damage_locate import LOWPASS_SHARE, ProfileLocation, profile_difference
+from .damage_zones import ZoneChanges, deflection_under_tyres
 
 
 def _along_path(record, values, grid) -> np.ndarray:
@@ -38,24 +32,25 @@ def integrate_twice(record, acceleration) -> np.ndarray:
     return w - w[b] * (np.arange(len(w)) - a) / (b - a)
 
 
-def profile_curves(model, pairs, found: ProfileLocation, f1: float, points: int = 201) -> dict:
+def profile_curves(changes: ZoneChanges, pairs, found: ProfileLocation, f1: float, points: int = 201,
+                   lane_y: float = 0.0) -> dict:  # fmt: skip
     """The apparent profile's change along the path [m] under the front axle (its tyres'
     mean), averaged over the pairs: ``"x"`` [m] along the deck, ``"measured"`` (the
     difference integrated twice, ``integrate_twice``) and ``"fitted"`` (the fitted zone's
-    ``deflection_under_tyres`` with the same low-pass), and the zone found, ``"zone"`` [m]."""
-    from .bridges import damaged_beam
+    ``deflection_under_tyres`` with the same low-pass; its change from ``changes``, the tyres'
+    lines about ``lane_y`` [m]), and the zone found, ``"zone"`` [m]."""
     from .contact import lowpass
 
     f_low = LOWPASS_SHARE * f1
-    x, f0 = flexibility(model)
+    x = changes.x
     zone = (found.centre - found.length / 2, found.centre + found.length / 2)
-    dF = found.amplitude * (flexibility(damaged_beam(model, REFERENCE_LOSS, zone))[1] - f0)
+    dF = found.amplitude * changes.changes[int(np.argmin(np.abs(changes.centres - found.centre)))]
     grid = np.linspace(x[0], x[-1], points)
     measured, fitted = [], []
     for s, d in pairs:
         front = [j for j, t in enumerate(s.model.tyres) if t.x == max(t.x for t in s.model.tyres)]
         diff = profile_difference(s, d, f_low)[:, front].mean(axis=1)
         measured.append(_along_path(s, integrate_twice(s, diff), grid))
-        model_w = lowpass(deflection_under_tyres(s, x, dF), s.fs, f_low)[:, front].mean(axis=1)
-        fitted.append(_along_path(s, model_w, grid))
+        tyre_w = deflection_under_tyres(s, x, dF, changes.tyre_lines(s, lane_y))
+        fitted.append(_along_path(s, lowpass(tyre_w, s.fs, f_low)[:, front].mean(axis=1), grid))
     return {"x": grid, "measured": np.mean(measured, axis=0), "fitted": np.mean(fitted, axis=0), "zone": zone}

@@ -13,9 +13,9 @@ from .quality import COVERAGE
 LOCATED_SHARE = 0.95
 
 DAMAGE_HEAD = (
-    "| bridge | road | loss | mode-1 drop, true [%] | identified [%] | its 95 % bound [%] | fresh surveys' scatter "
-    "(1 sd) [%] | flag | detected | x true [m] | x found [m] | its 95 % interval [m] | x flag | located | located "
-    "in fresh surveys [%] | unflagged but off by more than L/8 [%] | loss found [%] |"
+    "| bridge | sensor | road | loss | mode-1 drop, true [%] | identified [%] | its 95 % bound [%] | fresh surveys' "
+    "scatter (1 sd) [%] | flag | detected | x true [m] | x found [m] | its 95 % interval [m] | x flag | located "
+    "| located in fresh surveys [%] | unflagged but off by more than L/8 [%] | loss found [%] |"
 )
 
 
@@ -59,7 +59,7 @@ def damage_lines(damage) -> list[str]:
         true, found = r["drop_true [-]"], r["drop_identified [-]"]
         within = abs(found - true) <= DROP_TOLERANCE * true
         lines.append(
-            f"| {r['bridge']} | {r['road']} | {r['loss']:g} | {100 * true:.2f} | {100 * found:.2f}"
+            f"| {r['bridge']} | {r['sensor']} | {r['road']} | {r['loss']:g} | {100 * true:.2f} | {100 * found:.2f}"
             f"{'' if within else ' (off by more than 25 %)'} | {100 * COVERAGE * r['drop_uncertainty [-]']:.2f} "
             f"| {100 * r['drop_sd_mc [-]']:.2f} | {r['flag']} | {_yes(r['detected'])} | {r['x_true [m]']:.4g} "
             f"| {r['x_identified [m]']:.4g} | {r['x_low [m]']:.4g}-{r['x_high [m]']:.4g} | {r['x_flag']} "
@@ -71,6 +71,8 @@ def damage_lines(damage) -> list[str]:
         roads = list(dict.fromkeys(r["road"] for r in damage if r["bridge"] == bridge))
         drop = ", ".join(f"{rd} {_loss(smallest_detectable(damage, rd, 1, bridge))}" for rd in roads)
         where = ", ".join(f"{rd} {_loss(smallest_located(damage, rd, bridge))}" for rd in roads)
-        out += [f"- {bridge}: smallest loss detected by the mode-1 drop, per road: {drop}; smallest loss located "
-                f"within L/8 (unflagged, and in {100 * LOCATED_SHARE:g} % of fresh surveys): {where}."]  # fmt: skip
+        sensor = next(r["sensor"] for r in damage if r["bridge"] == bridge)
+        share = f"{100 * LOCATED_SHARE:g} %"
+        out += [f"- {bridge} ({sensor}): smallest loss detected by the mode-1 drop, per road: {drop}; smallest loss "
+                f"located within L/8 (unflagged, and in {share} of fresh surveys): {where}."]  # fmt: skip
     return out
