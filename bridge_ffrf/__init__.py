@@ -6,7 +6,7 @@ Workflow: ``girder_bridge(...)`` (any multi-girder composite bridge) or ``beam_b
 mode below a frequency) -> ``ModalBridge``.
 
 Sub-packages: ``fe`` (the description ``model`` with its ``parts`` and JSON ``model_schema``;
-``elements``, ``sections``, ``assembly``); ``builders`` (``beam``; ``girder`` with its
+``elements``, ``sections``, ``assembly``; a damaged copy, ``damage``); ``builders`` (``beam``; ``girder`` with its
 ``girder_arrangement``, ``girder_parts``, ``girder_layout``, ``girder_mesh`` and ``girder_mass``); ``reduction``
 (``reduction``, the ``modal`` basis, mode labels ``modes``, mesh convergence ``refinement``,
 model ``updating``); ``io`` (``exchange``: modes computed elsewhere); ``plots``

@@ -70,10 +70,10 @@ def test_weakened_rejects_bad_input():
 def test_paper_frequency_drop_matches_first_order_perturbation():
     # a small stiffness change dK lowers an eigenvalue by phi^T dK phi (mass-normalised phi; Rayleigh's
     # first-order perturbation), here the loss times mode 1's strain energy in the zone's girder
-    # elements over its whole, from the element matrices (not the weakened model's assembly); the
-    # exact drop of the weakened model's eigenvalue differs by the second order: at 1 % loss the
-    # energy share of some 4 %, a relative 1e-3 of the drop; 1e-2 of it with a margin
-    model, loss = paper_bridge("pin", "WO"), 0.01
+    # elements over its whole (15 %), from the element matrices (not the weakened model's
+    # assembly); the exact drop of the weakened model's eigenvalue differs by the second order,
+    # measured 0.87 times the loss relative to the drop (8.7e-4 at 0.1 %, 8.8e-3 at 1 %); 5e-3 at 0.1 %
+    model, loss = paper_bridge("pin", "WO"), 0.001
     sound = reduce_bridge(model, n_modes=3, guyan=False, cache=False)
     damaged = reduce_bridge(weakened(model, loss, ZONE, ["girder"]), n_modes=3, guyan=False, cache=False)
     exact = 1 - damaged.frequencies_hz[0] / sound.frequencies_hz[0]
@@ -92,7 +92,7 @@ def test_paper_frequency_drop_matches_first_order_perturbation():
     flat = phi.ravel()
     share = energy / (flat @ system.K @ flat)
     assert flat @ system.K @ flat == pytest.approx(lam, rel=1e-6)  # mass-normalised modes
-    assert exact == pytest.approx(1 - np.sqrt(1 - loss * share), rel=1e-2)
+    assert exact == pytest.approx(1 - np.sqrt(1 - loss * share), rel=5e-3)
 
 
 def test_paper_deck_flexibility_matches_the_modal_models_static_flexibility():

@@ -205,13 +205,33 @@ def test_docs_quote_the_committed_damage_study():
         assert (round(found.min(), 1), round(found.max(), 1), round(mean.min(), 1), round(mean.max(), 1)) == (
             lo, hi, mlo, mhi)  # fmt: skip
     shares = {loss: 100 * column("located_share_mc [-]", **beam, loss=loss) for loss in ("0.05", "0.1")}
-    assert (shares["0.1"].min(), shares["0.1"].max(), shares["0.05"].min(), shares["0.05"].max()) == (90, 100, 10, 20)
+    assert (shares["0.1"].min(), shares["0.1"].max(), shares["0.05"].min(), shares["0.05"].max()) == (90, 100, 10, 10)
     assert column("located_share_mc [-]", bridge="beam40", mode="1", loss="0.3").min() == 1.0
     assert column("located_share_mc [-]", bridge="beam40", mode="1", loss="0.2").max() == 0.4
-    girder = column("located_share_mc [-]", bridge="girder_30_30", mode="1")
-    assert (
-        girder.max() == 0.3 and column("located_share_mc [-]", bridge="girder_30_30", mode="1", loss="0.2").max() == 0.1
+    girder = {"bridge": "girder_30_30", "mode": "1"}
+    assert column("located_share_mc [-]", **girder, loss="0.2").min() == column("located_share_mc [-]", **girder,
+                                                                                 loss="0.3").min() == 1.0  # fmt: skip
+    assert np.all(column("x_error [m]", **girder, loss="0.2") == 0.0) and np.all(
+        column("x_error [m]", **girder, loss="0.3") == 0.0
     )
+    ten = column("located_share_mc [-]", **girder, loss="0.1")
+    assert (ten.min(), ten.max()) == (0.1, 0.2) and all(
+        r["located"] == "True" for r in rows if r["bridge"] == "girder_30_30" and r["loss"] == "0.1"
+    )
+    for loss, (lo, hi, mlo, mhi) in {"0.2": (24.5, 25.9, 20.0, 21.7), "0.3": (33.3, 35.2, 29.8, 32.0)}.items():
+        found, mean = (100 * column(c, **girder, loss=loss) for c in ("loss_identified [-]", "loss_mean_mc [-]"))
+        assert (round(found.min(), 1), round(found.max(), 1), round(mean.min(), 1), round(mean.max(), 1)) == (
+            lo, hi, mlo, mhi)  # fmt: skip
+    paper = {"bridge": "paper", "mode": "1"}
+    assert np.round(column("x_identified [m]", **paper, loss="0.3"), 2).tolist() == [16.56] * 4
+    assert np.round(column("x_error [m]", **paper, loss="0.3"), 2).tolist() == [-3.31] * 4
+    shares = [sorted(set(column("located_share_mc [-]", **paper, loss=x))) for x in ("0.05", "0.1", "0.2", "0.3")]
+    assert shares == [[0.1], [0.1], [0.5], [0.9]]
+    assert {r["x_flag"] for r in rows if r["bridge"] == "paper" and r["loss"] != "0.3"} == {"location uncertain"}
+    assert np.round(100 * column("drop_true [-]", **paper, road="smooth"), 2).tolist() == [0.40, 0.84, 1.86, 3.14]
+    assert all(r["flag"] != "ok" for r in rows if r["bridge"] == "paper" and r["mode"] == "1")
+    silent = [(r["bridge"], r["loss"]) for r in rows if float(r["silent_share_mc [-]"]) > 0]
+    assert set(silent) == {("beam40", "0.1")} and max(column("silent_share_mc [-]", bridge="beam40", loss="0.1")) == 0.1
     ca = np.abs(column("x_cawley_adams [m]", **beam) - 9.375) <= 25 / 8
     assert (int(ca.sum()), len(ca)) == (12, 16)
 
