@@ -77,8 +77,9 @@ def summary_markdown(result, presence, fatigue, command: str) -> str:
         lines.append(f"| {r['lane']} | {r['hour']} | {r['vehicles']} | {weights} |")
     lines += ["", "## Vehicles on the bridge at once", "", "| vehicles | share of the time [%] |", "|---|---|"]
     lines += [f"| {k} | {100 * x:.2f} |" for k, x in enumerate(presence.share)]
-    events = ", ".join(f"{n} with at most {k}" for k, n in presence.event_counts().items()) or "none"
-    lines += ["", f"Events with two or more vehicles on the bridge: {events}.", ""]
+    counts = presence.event_counts()
+    events = ", ".join(f"{k} vehicles in {n}" for k, n in counts.items()) if counts else "none"
+    lines += ["", f"Events with two or more vehicles on the bridge, by the most on it at once: {events}.", ""]
     units = result.units
     if result.run.metrics:
         lines += ["## Metrics per window, by hour", "", "| metric | unit | hour | windows | undefined | max | 50 % | "
