@@ -200,3 +200,14 @@ def test_one_and_two_workers_agree_on_the_example(tmp_path):
                     assert float(x) == pytest.approx(float(y), rel=1e-9, abs=0.0), name
                 except ValueError:
                     assert x == y, name
+
+
+def test_the_year_line_projects_a_year_from_the_chunks_wall_time():
+    """``vbi traffic``'s last line: an hour of stream in 10 s of chunk time is 360 stream s per
+    second; a Julian year (31 557 600 s) on 2 workers then takes 31 557 600 / 720 s = 12.175 h
+    (hand arithmetic)."""
+    from scenarios.cli.traffic import _year_line
+
+    line = _year_line({"duration_s": 3600.0, "chunk_wall_time_s": 10.0}, 2)
+    assert "360 stream s per second" in line and "on 2 workers" in line and "about 12.2 h" in line
+    assert "on 1 worker at" in _year_line({"duration_s": 3600.0, "chunk_wall_time_s": 10.0}, 1)

@@ -2,6 +2,7 @@
 stress ranges against the full run's on the 20 m beam of tests/test_streams.py."""
 
 import importlib.util
+import re
 from pathlib import Path
 
 import numpy as np
@@ -121,7 +122,12 @@ def test_vbi_traffic_runs_a_grade(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     assert main(["traffic", str(spec), "--hours", "0.01", "--grade", "fatigue-fast", "--out", str(out), "--quiet"]) == 0
     assert (out / "fatigue.csv").stat().st_size > 0
-    assert "--grade fatigue-fast" in (out / "summary.md").read_text()  # the command that made it
+    summary = (out / "summary.md").read_text()
+    assert "--grade fatigue-fast" in summary  # the command that made it
+    assert "computes span1_mid.bottom.stress alone" in summary  # what the grade keeps, said
+    top = float(re.search(r"modes, [\d.]+ to ([\d.]+) Hz", summary).group(1))
+    assert top <= 30.0  # the grade's modes, up to its 30 Hz
+    assert "a year of this traffic on 1 worker" in capsys.readouterr().out  # the projection, printed
     assert main(["traffic", str(spec), "--hours", "0.01", "--grade", "fast", "--out", str(out)]) == 2
     assert "--grade" in capsys.readouterr().err
     from scenarios.streams.grade import GRADES

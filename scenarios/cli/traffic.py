@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import math
 from pathlib import Path
 
 from .common import OUTPUT, run_file
@@ -68,7 +69,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--receivers", metavar="D,D,...",
                    help="receiver distances [m] from the bridge axis, beside the bearing line nearest the middle "
                    "(default: the spec's, else 8,10,20,30,50,80 as vbi ground)")
-    p.add_argument("--quiet", action="store_true", help="no progress lines (default: a line per chunk)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress lines (default: a line every 5 %% of a chunk's windows and one per finished chunk)")  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
@@ -126,6 +128,7 @@ def run(args: argparse.Namespace) -> int:
             raise RuntimeError(str(err)) from None
         written = result.write(out, command, design=design)
     _print_summary(result, spec)
+    print(_year_line(result.summary(), 1 if args.scheduler else workers))  # a cluster's size is its own
     if "ground" in result.extra:
         print("\n".join(f"  {line}" for line in result.extra["ground"].summary_lines(spec.duration)))
     print(f"wrote {len(written)} files to {out}")
@@ -153,6 +156,19 @@ def _print_summary(result, spec) -> None:
         print(f"  fatigue {channel} (category {f['category']}): damage {f['damage']:.3g} in the stream, "
               f"{f['damage_per_hour']:.3g} per hour, {f['years_to_failure']:.3g} years to failure, "
               f"largest range {f['max_range'] / 1e6:.3g} MPa")  # fmt: skip
+
+
+def _year_line(s: dict, workers: int) -> str:
+    """How long a year of this traffic takes at this run's rate: stream seconds per second of a
+    chunk's own wall time (each chunk's, summed: a resumed run's earlier chunks count at theirs),
+    on ``workers`` workers that do not slow each other."""
+    from postproc.fatigue import SECONDS_PER_YEAR
+
+    rate = s["duration_s"] / s["chunk_wall_time_s"] if s["chunk_wall_time_s"] > 0 else math.inf
+    hours = SECONDS_PER_YEAR / (rate * workers) / 3600.0
+    return (f"  speed: {rate:.0f} stream s per second of a chunk's wall time; a year of this traffic on {workers} "
+            f"worker{'s' if workers != 1 else ''} at that rate: about {hours:.3g} h (the rate moves with the machine "
+            "and its load)")  # fmt: skip
 
 
 def _ground(given, soil: str | None, receivers: str | None, path):

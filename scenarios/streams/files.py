@@ -66,6 +66,7 @@ def summary_markdown(result, presence, fatigue, command: str) -> str:
         f"{s['vehicles']} vehicles in {s['duration_s'] / 3600:.4g} h on lanes {', '.join(result.run.traffic.lanes)}; "
         f"{s['windows']} windows integrated ({100 * s['recorded_share']:.1f} % of the time, {s['steps']} steps of "
         f"{s['step_size_s'] * 1e3:g} ms, windows of at most {s['window_s']:g} s) on the {s['engine']} engine.",
+        _bridge_line(result.run),
         "",
         "## Vehicles per lane and hour",
         "",
@@ -102,6 +103,16 @@ def summary_markdown(result, presence, fatigue, command: str) -> str:
     if said:
         lines += ["## Extra reductions", "", *[f"  - {x.strip()}" if x[:1] == " " else f"- {x}" for x in said], ""]
     return "\n".join(lines) + "\n"
+
+
+def _bridge_line(run) -> str:
+    """The bridge's modes and, where the run computes some channels alone (a fatigue grade), which."""
+    f = run.bridge.frequencies_hz
+    line = f"The bridge {run.bridge.name}: {f.size} modes, {f[0]:.4g} to {f[-1]:.4g} Hz."
+    if run.channels is not None:
+        line += (f" Each window computes {', '.join(run.channels)} alone (no vibration metric, reaction or "
+                 "wheel load: a fatigue grade's stress ranges).")  # fmt: skip
+    return "\n" + line
 
 
 def _describe_traffic(run) -> dict:

@@ -135,7 +135,8 @@ class Merger:
             self._envelope.write(np.ascontiguousarray(self._pending, dtype="<f8").tobytes())
         self._final_hours(math.inf)
         for (category, _), (message, index, count) in self.notes.items():
-            v.warn(f"traffic chunk {index} ({count} chunks in all): {category}: {message}")
+            chunks = f"{count} chunk{'s' if count != 1 else ''}"
+            v.warn(f"traffic chunk {index + 1} ({chunks} in all): {category}: {message}")
         return ChunkedResult(self, wall_time_s, out, workers)
 
 
