@@ -233,7 +233,34 @@ def _footing_modes():
     )
 
 
+def _year_per_grade() -> tuple:
+    """The rows of the guide's year-per-grade table, from bench_year.txt: a Julian year over each
+    rate, in CPU hours and on two workers (hand arithmetic on the printed rates)."""
+    text = (DOCS / "traffic-year" / "bench_year.txt").read_text()
+    b = _bench_year()
+    full = re.search(r"full: (\d+) modes, step ([\d.]+) ms", text).groups()
+    out = []
+    for name, rate in (("full", b["cpu_full"]), ("fatigue", b["fatigue cpu"]), ("fatigue-fast", b["fatigue-fast cpu"])):
+        if name == "full":
+            modes, top = re.search(r"\nfatigue: (\d+) modes \(up to ([\d.]+) Hz\)", text).groups()
+            assert modes == full[0]  # the grade "fatigue" keeps every mode: the full run's band
+            head, worst = (modes, top, full[1]), ()
+        else:
+            head = re.search(rf"\n{name}: (\d+) modes \(up to ([\d.]+) Hz\), step ([\d.]+) ms", text).groups()
+            worst = (f"{100 * abs(b[f'{name} worst']):.1f}",)
+        cpu_h = 365.25 * 86400.0 / rate / 3600.0
+        out += [*head, *worst, f"{rate:.0f}", f"{cpu_h:.1f}", f"{cpu_h / 2:.1f}"]
+    return tuple(out)
+
+
 QUOTES = [
+    Quote(
+        "docs/guide/08-performance.md",
+        "| full (`vbi traffic FILE`) | {} modes up to {} Hz, {} ms | 0 (the reference) | {} | {} | {} |\n"
+        "| `--grade fatigue` | {} modes up to {} Hz, {} ms | {} | {} | {} | {} |\n"
+        "| `--grade fatigue-fast` | {} modes up to {} Hz, {} ms, vehicles join at their approach | {} | {} | {} | {} |",
+        _year_per_grade,
+    ),
     Quote(
         "docs/traffic-streams.md",
         "A longer paired run (`--workers --full-minutes 0 --pairs 16`, "
