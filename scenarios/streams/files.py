@@ -66,6 +66,7 @@ def summary_markdown(result, presence, fatigue, command: str) -> str:
         f"{s['vehicles']} vehicles in {s['duration_s'] / 3600:.4g} h on lanes {', '.join(result.run.traffic.lanes)}; "
         f"{s['windows']} windows integrated ({100 * s['recorded_share']:.1f} % of the time, {s['steps']} steps of "
         f"{s['step_size_s'] * 1e3:g} ms, windows of at most {s['window_s']:g} s) on the {s['engine']} engine.",
+        _bridge_line(result.run),
         "",
         "## Vehicles per lane and hour",
         "",
@@ -77,8 +78,9 @@ def summary_markdown(result, presence, fatigue, command: str) -> str:
         lines.append(f"| {r['lane']} | {r['hour']} | {r['vehicles']} | {weights} |")
     lines += ["", "## Vehicles on the bridge at once", "", "| vehicles | share of the time [%] |", "|---|---|"]
     lines += [f"| {k} | {100 * x:.2f} |" for k, x in enumerate(presence.share)]
-    events = ", ".join(f"{n} with at most {k}" for k, n in presence.event_counts().items()) or "none"
-    lines += ["", f"Events with two or more vehicles on the bridge: {events}.", ""]
+    counts = presence.event_counts()
+    events = ", ".join(f"{k} vehicles in {n}" for k, n in counts.items()) if counts else "none"
+    lines += ["", f"Events with two or more vehicles on the bridge, by the most on it at once: {events}.", ""]
     units = result.units
     if result.run.metrics:
         lines += ["## Metrics per window, by hour", "", "| metric | unit | hour | windows | undefined | max | 50 % | "
@@ -101,6 +103,16 @@ def summary_markdown(result, presence, fatigue, command: str) -> str:
     if said:
         lines += ["## Extra reductions", "", *[f"  - {x.strip()}" if x[:1] == " " else f"- {x}" for x in said], ""]
     return "\n".join(lines) + "\n"
+
+
+def _bridge_line(run) -> str:
+    """The bridge's modes and, where the run computes some channels alone (a fatigue grade), which."""
+    f = run.bridge.frequencies_hz
+    line = f"The bridge {run.bridge.name}: {f.size} modes, {f[0]:.4g} to {f[-1]:.4g} Hz."
+    if run.channels is not None:
+        line += (f" Each window computes {', '.join(run.channels)} alone (no vibration metric, reaction or "
+                 "wheel load: a fatigue grade's stress ranges).")  # fmt: skip
+    return "\n" + line
 
 
 def _describe_traffic(run) -> dict:
