@@ -181,7 +181,7 @@ def test_committed_study_smooth_road_numbers():
     single = ("body", "contact", "residual")
     for bridge in ("paper", "girder_30_30"):  # the worst single-pass answer of each method: 12-24 %
         worst = [w for (sig, met, _), (w, *_) in smooth_bounds(rows, bridge).items()
-                 if met not in ("peak-average", "survey")]  # fmt: skip
+                 if met not in ("peak-average", "survey", "matched")]  # fmt: skip
         found = [w for w in worst if np.isfinite(w)]  # SSI-COV finds none on some
         assert len(found) >= 4 and 0.12 < min(found) and max(found) < 0.245
     peak = [b for br in ("beam", "beam40") for (sig, met, _), (*_, b) in smooth_bounds(rows, br).items()

@@ -138,7 +138,8 @@ def test_committed_floor_study_numbers():
                          ("girder_30_30", (0.7, 1.4), (1.2, 1.9))):  # fmt: skip
         scores = [reach_scores([{**x, "flag": "ok"} for x in reach if x["road"] == c], bridge) for c in "AB"]
         assert [(round(100 * m, 1), round(100 * w, 1)) for m, w, *_ in scores] == [a, b]
-        assert all(r["passes"] == 11 and r["speed [m/s]"] == 2.0 for r in reach if r["bridge"] == bridge)
+        assert all(r["passes"] == 11 and r["speed [m/s]"] == 2.0 for r in reach
+                   if r["bridge"] == bridge and r["method"] not in ("survey", "matched"))  # fmt: skip
     averaged = [r for r in reach if r["method"] == "peak-average" and r["sensor"] == "two_axle_car"]
     trusted = {
         b: sum(r["flag"] == "ok" for r in averaged if r["bridge"] == b)

@@ -101,9 +101,10 @@ def matched_power(x, fs: float, position, speed: float, shape, grid: float = DEF
     [m/s]) through ``shape`` (module docstring).
 
     With G(t) = (A + i w B - w^2 C) exp(i w t), A = v^2 phi'', B = 2 v phi', C = phi (so that
-    g_c = Re G, g_s = Im G), every sum the projection needs is a Fourier sum: x . G of x A, x B
-    and x C at w; G . G of A^2, A C, C^2, B^2, A B and B C at 2 w; and |G| . |G| of plain sums;
-    so one zero-padded FFT per product gives every frequency of the grid at once.
+    g_c = Re G, g_s = Im G), every sum the projection needs is a Fourier sum: the sum of x G of
+    x A, x B and x C at w; the sum of G squared of A^2, A C, C^2, B^2, A B and B C at 2 w; and
+    the sum of G times its conjugate of plain sums; so one zero-padded FFT per product gives
+    every frequency of the grid at once.
     """
     v.positive("matched_power", "fs", fs, "Hz")
     v.positive("matched_power", "speed", speed, "m/s")
@@ -179,15 +180,15 @@ def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
 
     Parameters
     ----------
-    records : sequence of (x, position, speed)
-        Per pass: the record (n,) [m/s^2], the sensor's position on the path (n,) [m] from the
-        deck's start, and its speed [m/s].
+    records : sequence of tuple
+        Per pass (record, position, speed): the record (n,) [m/s^2], the sensor's position on
+        the path (n,) [m] from the deck's start, and its speed [m/s].
     fs : float
         Sampling rate [Hz].
-    band : (low, high)
-        The mode's search band [Hz].
-    shape : (x, phi)
-        The mode's shape along the path (``bridges.path_shapes``).
+    band : tuple of float
+        The mode's search band (low, high) [Hz].
+    shape : tuple of array
+        The mode's shape along the path (x [m], phi [-]), ``bridges.path_shapes``.
     vehicle_hz : sequence of float
         The sensor vehicle's natural frequencies [Hz] (flag ``"vehicle"``).
     roads : sequence of (n,) arrays, optional
