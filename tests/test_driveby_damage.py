@@ -318,3 +318,33 @@ def test_locator_finds_a_girder_loss_on_the_paper_bridge():
     locator = make_locator(model, [s for s, _ in pairs], 13.25, 1.939, PSD, changes=changes, lane_y=lane)
     found = locator.locate(locator.difference(pairs))
     assert found.centre == pytest.approx(19.875, abs=1e-9) and found.loss == pytest.approx(0.2, rel=0.01)
+
+
+def test_damage_study_takes_the_paper_bridge_with_the_truck():
+    from scenarios.driveby.damage import damage_bridges, sensor_of, weaken_girders
+    from scenarios.driveby.study import DriveBySettings
+
+    bridges = dict(damage_bridges(DriveBySettings()))
+    assert list(bridges) == ["beam", "paper", "beam40"]
+    paper = bridges["paper"]
+    assert spans(paper) == pytest.approx([53.0, 53.0]) and damage_zone(paper) == (13.25, 26.5)
+    assert (sensor_of("paper"), sensor_of("girder_30_30"), sensor_of("beam")) == ("two_axle_truck",) * 2 + (
+        "two_axle_car",
+    )
+    weak = weaken_girders(paper, 0.2, damage_zone(paper))
+    assert sum(s.startswith("girder_") for s in weak.beam_section) == 8 and weak.shell_section == paper.shell_section
+
+
+def test_one_locator_serves_every_road_along_the_same_paths(coarse):
+    # its templates and noise bank depend on the records' paths, sampling and vehicle only: the
+    # sound survey of another road along the same paths gets the same locator, another speed a new one
+    from scenarios.driveby.damage import _locator
+    from scenarios.driveby.damage_zones import zone_changes
+    from scenarios.driveby.study import DriveBySettings
+
+    model, _ = coarse
+    changes, settings = zone_changes(model, 6.25), DriveBySettings()
+    first = _locator(None, model, (6.25, 12.5), {"clean": [_record(10.0)], "true_hz": [F1]}, settings, changes, 0.0)
+    again = _locator(first, model, (6.25, 12.5), {"clean": [_record(10.0)], "true_hz": [F1]}, settings, changes, 0.0)
+    other = _locator(first, model, (6.25, 12.5), {"clean": [_record(11.0)], "true_hz": [F1]}, settings, changes, 0.0)
+    assert again is first and other[1] is not first[1]

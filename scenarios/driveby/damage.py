@@ -288,12 +288,33 @@ def _drop_rows(sound: dict, damaged: dict) -> list[dict]:
     return out
 
 
-def _location(model, zone, sound: dict, damaged: dict, settings, drops, changes, lane_y) -> tuple[dict, dict]:
-    """The location columns of one damaged state (``_state``), and its profile curves
-    (``profile_curves``), from the candidate zones' ``changes`` (``candidate_changes``)."""
-    length = zone[1] - zone[0]
-    locator = make_locator(model, sound["clean"], length, sound["true_hz"][0], settings.noise_psd, BOOTSTRAP + DRAWS,
+def _same_paths(records, others) -> bool:
+    """Whether two surveys' records are along the same tyre paths at the same sampling by the same vehicle."""
+    return len(records) == len(others) and all(
+        r.fs == o.fs and r.accelerations.shape == o.accelerations.shape and np.array_equal(r.tyre_x, o.tyre_x)
+        and np.array_equal(r.model.static_tyre_loads(), o.model.static_tyre_loads())
+        for r, o in zip(records, others, strict=True)
+    )  # fmt: skip
+
+
+def _locator(known, model, zone, sound: dict, settings, changes, lane_y):
+    """(records, ``Locator``) of the sound state's noise-free profile records (``_state``): ``known``
+    again where it was made for records along the same paths at the same sampling and the same
+    first frequency (its templates and noise bank depend on nothing else, not on the road: one
+    locator serves every road of a bridge), else a new one from the candidate zones' ``changes``."""
+    records, f1 = sound["clean"], float(sound["true_hz"][0])
+    if known is not None and known[2] == f1 and _same_paths(known[0], records):
+        return known
+    locator = make_locator(model, records, zone[1] - zone[0], f1, settings.noise_psd, BOOTSTRAP + DRAWS,
                            changes=changes, lane_y=lane_y)  # fmt: skip
+    return records, locator, f1
+
+
+def _location(model, zone, sound: dict, damaged: dict, drops, changes, lane_y, locator) -> tuple[dict, dict]:
+    """The location columns of one damaged state (``_state``), and its profile curves
+    (``profile_curves``), by the sound survey's ``locator`` (``_locator``) and the candidate zones'
+    ``changes`` (``candidate_changes``)."""
+    length = zone[1] - zone[0]
     pairs = list(zip(sound["measured"], damaged["measured"], strict=True))
     found = locator.locate(locator.difference(pairs))
     x_true = float(np.mean(zone))
@@ -324,14 +345,16 @@ def run_damage(settings, roads=ROADS, losses=LOSSES, progress=None, bridges=None
         probe = from_modal(model.name, reduce_bridge(model, n_modes=n_modes))
         lane_y = probe.modal.lanes[probe.sensor_lane][0] if probe.sensor_lane else 0.0
         changes = candidate_changes(model, zone[1] - zone[0], sensor, lane_y)
+        known = None
         for road_name in roads:
             road = make_road(road_name, 0, probe, SPEED * min(speed_factors(settings.passes)))
             sound = _state(model, road, settings, 0, n_modes, sensor)
+            known = _locator(known, model, zone, sound, settings, changes, lane_y)
             for loss in losses:
                 found = _state(damaged(model, loss, zone), road, settings, DAMAGED_SURVEY, n_modes, sensor)
                 rows = _drop_rows(sound, found)
                 drops = [r["drop_identified [-]"] for r in rows]
-                where, curves = _location(model, zone, sound, found, settings, drops, changes, lane_y)
+                where, curves = _location(model, zone, sound, found, drops, changes, lane_y, known[1])
                 common = {"bridge": name, "road": road_name, "loss": loss, "sensor": sensor, **where}
                 out += [{**common, **r} for r in rows]
                 out[-2]["profile"] = curves
