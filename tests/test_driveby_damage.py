@@ -348,3 +348,21 @@ def test_one_locator_serves_every_road_along_the_same_paths(coarse):
     again = _locator(first, model, (6.25, 12.5), {"clean": [_record(10.0)], "true_hz": [F1]}, settings, changes, 0.0)
     other = _locator(first, model, (6.25, 12.5), {"clean": [_record(11.0)], "true_hz": [F1]}, settings, changes, 0.0)
     assert again is first and other[1] is not first[1]
+
+
+def test_a_bridge_file_the_damage_study_cannot_weaken_is_named(tmp_path):
+    # a plate deck whose girders are not named as girder_bridge names them: left out, with a warning
+    from scenarios.driveby.damage import damage_bridges
+    from scenarios.driveby.study import DriveBySettings
+
+    path = tmp_path / "renamed.py"
+    path.write_text(
+        "import dataclasses\n"
+        "from scenarios.paper.bridge import paper_bridge\n"
+        "m = paper_bridge('pin', 'WO')\n"
+        "sections = {('main' if k == 'girder' else k): s for k, s in m.beam_sections.items()}\n"
+        "bridge = dataclasses.replace(m, beam_sections=sections,\n"
+        "                             beam_section=tuple('main' if s == 'girder' else s for s in m.beam_section))\n"
+    )
+    with pytest.warns(UserWarning, match="renamed.py is left out: it is neither a beam model nor a plate deck"):
+        assert damage_bridges(DriveBySettings(bridges=(), bridge_files=(str(path),))) == []

@@ -143,8 +143,11 @@ def damage_zone(model) -> tuple[float, float]:
 def damage_bridges(settings) -> list[tuple[str, object]]:
     """(name, sound ``BridgeModel``) of every bridge of ``settings`` (module docstring): its named
     beams, the paper bridge and the bridge files that define a beam model or a plate deck on
-    girders (``GIRDER_SECTIONS``)."""
+    girders (``GIRDER_SECTIONS``); a warning names a file that is neither, which the damage study
+    leaves out."""
     from pathlib import Path
+
+    from bridge_ffrf.validation import warn
 
     out = []
     for name in settings.bridges:
@@ -159,6 +162,9 @@ def damage_bridges(settings) -> list[tuple[str, object]]:
         beam = len(model.shell_nodes) == 0 and len(model.beam_nodes) > 0
         if beam or set(GIRDER_SECTIONS) & set(model.beam_section):
             out.append((Path(path).stem, model))
+        else:
+            warn(f"damage study: {path} is left out: it is neither a beam model nor a plate deck on beam "
+                 f"sections named {' or '.join(GIRDER_SECTIONS)} (the girders it would weaken)")  # fmt: skip
     return out
 
 
