@@ -14,6 +14,11 @@ A vehicle whose every tyre is past the deck's far end can no longer load the bri
 step (``exit_step``) it is no longer integrated, and its coordinates, rates, accelerations and
 wheel loads hold their last values. The bridge's response is the dense loop's to round-off; the
 vehicle's own records after its exit are not its motion (``CompiledOptions.exited``).
+
+The steps run without numba's reference counting (``_steps``): every array is made before them,
+and the step's array views and tuple items then cost no atomic increment and decrement each (on
+the paper bridge's stream they were about 40 % of the loop's time; the arithmetic is the same,
+and so are the histories, bit for bit). The exit steps: ``table_kernels.exit_steps``.
 """
 
 from __future__ import annotations
@@ -31,7 +36,6 @@ from .newmark_loop import (
     footing_force,
     gauss_solve,
     initial_state,
-    woodbury,
 )
 
 
@@ -53,30 +57,39 @@ def integrate_blocks(h, modes, rows, vehicles, lift, max_sets, out, blocks):
     (status, step, contact sets tried over the run: per step the most any system took)
     """
     q, y, P = out[0], out[3], out[6]
-    nt, m = q.shape
-    nw, ny = P.shape[1], y.shape[1]
+    m, nw, ny = q.shape[1], P.shape[1], y.shape[1]
     ws, cs, exit_step = blocks
-    nv = exit_step.shape[0]
     initial_state(modes, rows, vehicles, lift, out)
     ieff = 1.0 / (1.0 + GAMMA * h * modes[1] + BETA * h * h * modes[0])  # 1 / the Newmark diagonal
     pred = (np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(ny))
     W, B, bw = vehicles[2], vehicles[3], pred[7]
-    for v in range(nv):  # B^T W, the static wheel loads on each vehicle's coordinates: the same every step
+    for v in range(exit_step.shape[0]):  # B^T W, the static wheel loads on each vehicle's coordinates
         for i in range(cs[v], cs[v + 1]):
             for w in range(ws[v], ws[v + 1]):
                 bw[i] += B[w, i] * W[w]
     system = (np.zeros((nw, m)), np.zeros((nw, m)), np.zeros((nw, m)), np.zeros((nw, m)), np.zeros(nw))
     solve = (np.zeros((nw, nw)), np.zeros((nw, nw)), np.zeros(nw), np.zeros(nw), np.zeros(nw, np.int64))
-    on = np.zeros(nw, np.bool_)
-    group = np.zeros(nw, np.int64)
     contact = np.ones(nw, np.bool_)
     for w in range(nw):
         contact[w] = P[0, w] > 0.0 or not lift
+    work = (np.zeros(nw, np.bool_), np.zeros(nw, np.int64), contact, np.zeros(m), np.zeros(modes[2].shape[1]))
+    return _steps(h, modes, ieff, rows, vehicles, lift, max_sets, out, blocks, pred, system, solve, work)
+
+
+@njit(cache=True, fastmath=FASTMATH, _nrt=False)
+def _steps(h, modes, ieff, rows, vehicles, lift, max_sets, out, blocks, pred, system, solve, work):
+    """Steps 1 .. n_t - 1 of ``integrate_blocks`` in the arrays it made (``work``: which tyres are
+    on the deck, a system's tyres, the contact set, two scratch rows for the footings), compiled
+    without numba's reference counting (``_nrt=False``; nothing is allocated here: module docstring)."""
+    nt, P = out[0].shape[0], out[6]
+    ws, cs, exit_step = blocks
+    nv = exit_step.shape[0]
+    on, group, contact = work[0], work[1], work[2]
     tried = 0
     for n in range(nt - 1):
         n1 = n + 1
-        _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred)
-        _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on)
+        _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred, work)
+        _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on, work)
         most = 0
         n_g = 0  # the coupled system: every tyre of the vehicles with a tyre on the deck
         for v in range(nv):
@@ -85,22 +98,41 @@ def integrate_blocks(h, modes, rows, vehicles, lift, max_sets, out, blocks):
                     group[n_g] = w
                     n_g += 1
         if n_g > 0:
-            status, sets = _group_loads(system, on, vehicles[6], group[:n_g], solve, contact, lift, max_sets, P[n1])
+            status, sets = _group_loads(system, on, vehicles[6], group, n_g, solve, contact, lift, max_sets, P, n1)
             if status != OK:
                 return status, n1, tried + sets
             most = max(most, sets)
         for v in range(nv):  # each vehicle off the deck alone
             if n1 < exit_step[v] and not _any(on, ws[v], ws[v + 1]) and ws[v + 1] > ws[v]:
-                g = group[: ws[v + 1] - ws[v]]
-                for a in range(g.shape[0]):
-                    g[a] = ws[v] + a
-                status, sets = _group_loads(system, on, vehicles[6], g, solve, contact, lift, max_sets, P[n1])
+                for a in range(ws[v + 1] - ws[v]):
+                    group[a] = ws[v] + a
+                status, sets = _group_loads(
+                    system, on, vehicles[6], group, ws[v + 1] - ws[v], solve, contact, lift, max_sets, P, n1
+                )
                 if status != OK:
                     return status, n1, tried + sets
                 most = max(most, sets)
         tried += max(most, 1)
         _advance_blocks(h, n1, system[3], on, vehicles[5], blocks, pred, out)
     return OK, nt - 1, tried
+
+
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
+def _woodbury(modes, y, t):
+    """``newmark_loop.woodbury`` with its scratch row ``t`` ((r,)) given (``_steps`` allocates nothing)."""
+    U, V, Wm = modes[2], modes[4], modes[5]
+    r = U.shape[1]
+    for i in range(r):
+        s = 0.0
+        for j in range(y.shape[0]):
+            s += U[j, i] * y[j]
+        t[i] = s
+    for i in range(r):
+        s = 0.0
+        for k in range(r):
+            s += Wm[i, k] * t[k]
+        for j in range(y.shape[0]):
+            y[j] -= V[j, i] * s
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
@@ -112,16 +144,17 @@ def _any(on, w0, w1):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _bdot(a, b, i0, i1):
-    """sum a[i] b[i] over i0 <= i < i1."""
+def _rdot(a, row, b, i0, i1):
+    """sum a[row, i] b[i] over i0 <= i < i1 (the row indexed in place: a slice a[row] would cost
+    its reference count in every step)."""
     s = 0.0
     for i in range(i0, i1):
-        s += a[i] * b[i]
+        s += a[row, i] * b[i]
     return s
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred):
+def _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred, work):
     """``newmark_loop._predict`` with each vehicle's sums over its own coordinates and tyres;
     a vehicle past the deck (step n + 1 >= its exit step) holds its state instead."""
     om2, damp = modes[0], modes[1]
@@ -135,11 +168,13 @@ def _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred):
         dqp[j] = dq[n, j] + h * (1.0 - GAMMA) * ddq[n, j]
         aq0[j] = -(damp[j] * dqp[j] + om2[j] * qp[j]) * ieff[j]
     if modes[3].shape[0] > 0:  # footing dashpots: a_q0 = D^-1 (r_q - U diag(c) U^T dqp)
-        force = np.zeros(q.shape[1])
+        force = work[3]
+        for j in range(q.shape[1]):
+            force[j] = 0.0
         footing_force(modes, dqp, force)
         for j in range(q.shape[1]):
             aq0[j] += force[j] * ieff[j]
-        woodbury(modes, aq0)
+        _woodbury(modes, aq0, work[4])
     for v in range(exit_step.shape[0]):
         c0, c1 = cs[v], cs[v + 1]
         if n + 1 >= exit_step[v]:
@@ -157,7 +192,16 @@ def _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred):
                 s += Cy[i, i2] * dyp[i2] + Ky[i, i2] * yp[i2]
             ry[i] = couples[n + 1, i] - bw[i] - s
         for i in range(c0, c1):
-            ay0[i] = _bdot(Ainv[i], ry, c0, c1)
+            ay0[i] = _rdot(Ainv, i, ry, c0, c1)
+
+
+@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
+def _pdot(a, row, p, n, w0, w1):
+    """sum a[row, w] p[n, w] over w0 <= w < w1 (rows indexed in place, as ``_rdot``)."""
+    s = 0.0
+    for w in range(w0, w1):
+        s += a[row, w] * p[n, w]
+    return s
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
@@ -188,22 +232,23 @@ def _on_deck(rows, n, w):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _plate_row(rows, n, w, g, cv, ieff, pred, Gw, Ew):
-    """Wheel w's G = g phi + cv dphi/dx and E = D^-1 phi from its four deck rows at time index n,
-    and its sums (phi qp, phi dqp, dphi qp, G aq0), in one pass over the modes."""
+def _plate_row(rows, n, w, g, cv, ieff, pred, G, E):
+    """Wheel w's G = g phi + cv dphi/dx and E = D^-1 phi (rows w of ``G``, ``E``) from its four
+    deck rows at time index n, and its sums (phi qp, phi dqp, dphi qp, G aq0), in one pass over
+    the modes (the mode shapes' rows indexed in place, no slice)."""
     flat, cols, wts, dwts = rows[0], rows[1], rows[2], rows[3]
     qp, dqp, aq0 = pred[0], pred[1], pred[2]
-    f0, f1, f2, f3 = flat[cols[n, w, 0]], flat[cols[n, w, 1]], flat[cols[n, w, 2]], flat[cols[n, w, 3]]
+    r0, r1, r2, r3 = cols[n, w, 0], cols[n, w, 1], cols[n, w, 2], cols[n, w, 3]
     a0, a1, a2, a3 = wts[n, w, 0], wts[n, w, 1], wts[n, w, 2], wts[n, w, 3]
     d0, d1, d2, d3 = dwts[n, w, 0], dwts[n, w, 1], dwts[n, w, 2], dwts[n, w, 3]
     u = du = ddu = gq = 0.0
-    for j in range(Gw.shape[0]):
-        x0, x1, x2, x3 = f0[j], f1[j], f2[j], f3[j]
+    for j in range(G.shape[1]):
+        x0, x1, x2, x3 = flat[r0, j], flat[r1, j], flat[r2, j], flat[r3, j]
         p = a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3
         d = d0 * x0 + d1 * x1 + d2 * x2 + d3 * x3
         gj = g * p + cv * d
-        Gw[j] = gj
-        Ew[j] = p * ieff[j]
+        G[w, j] = gj
+        E[w, j] = p * ieff[j]
         u += p * qp[j]
         du += p * dqp[j]
         ddu += d * qp[j]
@@ -224,7 +269,7 @@ def _longitudinal(rows, n, w, lrow):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on):
+def _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on, work):
     """``newmark_loop._system``'s rows and b for the tyres of the vehicles still integrated
     (``on``: which are on the deck; E = D^-1 (phi - mu phi_x)); M is formed per system in
     ``_group_loads``."""
@@ -248,9 +293,9 @@ def _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on)
             if four:  # a plate deck at constant speed: the rows, G and E in one pass
                 if _on_deck(rows, n1, w):
                     on[w] = True
-                    u, du, ddu, gq = _plate_row(rows, n1, w, g, c[w] * v[n1, w] * bh2, ieff, pred, G[w], E[w])
+                    u, du, ddu, gq = _plate_row(rows, n1, w, g, c[w] * v[n1, w] * bh2, ieff, pred, G, E)
                     if modes[3].shape[0] > 0:
-                        woodbury(modes, E[w])
+                        _woodbury(modes, E[w], work[4])
             elif _gather(rows, n1, w, phi[w], dphi[w]):
                 on[w] = True
                 cv = c[w] * v[n1, w] * bh2
@@ -268,20 +313,20 @@ def _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on)
                     for j in range(m):
                         E[w, j] = phi[w, j] * ieff[j]
                 if modes[3].shape[0] > 0:  # E scaled by D^-1 with the footings' dashpots
-                    woodbury(modes, E[w])
-            p0 = W[w] + k[w] * (u + r[n1, w] - _bdot(B[w], yp, c0, c1))
-            p0 += c[w] * (du + v[n1, w] * (ddu + dr[n1, w]) - _bdot(B[w], dyp, c0, c1))
-            b[w] = p0 + gq - g * _bdot(B[w], ay0, c0, c1)
+                    _woodbury(modes, E[w], work[4])
+            p0 = W[w] + k[w] * (u + r[n1, w] - _rdot(B, w, yp, c0, c1))
+            p0 += c[w] * (du + v[n1, w] * (ddu + dr[n1, w]) - _rdot(B, w, dyp, c0, c1))
+            b[w] = p0 + gq - g * _rdot(B, w, ay0, c0, c1)
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _group_loads(system, on, Hy, g, solve, contact, lift, max_sets, load):
-    """The loads of the tyres ``g`` (one system: the tyres of the vehicles the deck couples, or
-    one vehicle's) solving (I + M) P = b over those in ``contact``, the contact set updated until
-    it is consistent, as ``newmark_loop._contact_loads``: (status, sets tried)."""
+def _group_loads(system, on, Hy, g, ng, solve, contact, lift, max_sets, P, n1):
+    """The loads ``P[n1]`` of the tyres ``g[:ng]`` (one system: the tyres of the vehicles the deck
+    couples, or one vehicle's) solving (I + M) P = b over those in ``contact``, the contact set
+    updated until it is consistent, as ``newmark_loop._contact_loads``: (status, sets tried)."""
     G, E, b = system[2], system[3], system[4]
     Mm, A, rhs, x, index = solve
-    ng, m = g.shape[0], G.shape[1]
+    m = G.shape[1]
     for a in range(ng):  # M over the system, in its own numbering
         for a2 in range(ng):
             s = Hy[g[a], g[a2]]
@@ -304,20 +349,20 @@ def _group_loads(system, on, Hy, g, solve, contact, lift, max_sets, load):
         if not gauss_solve(A, rhs, np.int64(na), x):
             return SINGULAR, attempt + 1
         for a in range(ng):
-            load[g[a]] = 0.0
+            P[n1, g[a]] = 0.0
         for i in range(na):
-            load[g[index[i]]] = x[i]
+            P[n1, g[index[i]]] = x[i]
         if not lift:
             return OK, 1
         changed = False
         for a in range(ng):  # touching: the load it carries is >= 0, or the one it would carry is > 0
             w = g[a]
             if contact[w]:
-                touching = load[w] >= 0.0
+                touching = P[n1, w] >= 0.0
             else:
                 s = b[w]
                 for a2 in range(ng):
-                    s -= Mm[a, a2] * load[g[a2]]
+                    s -= Mm[a, a2] * P[n1, g[a2]]
                 touching = s > 0.0
             if touching != contact[w]:
                 contact[w] = touching
@@ -348,39 +393,6 @@ def _advance_blocks(h, n1, E, on, AinvBt, blocks, pred, out):
         if n1 >= exit_step[v]:
             continue
         for i in range(cs[v], cs[v + 1]):
-            ddy[n1, i] = ay0[i] + _bdot(AinvBt[i], P[n1], ws[v], ws[v + 1])
+            ddy[n1, i] = ay0[i] + _pdot(AinvBt, i, P, n1, ws[v], ws[v + 1])
             y[n1, i] = yp[i] + BETA * h * h * ddy[n1, i]
             dy[n1, i] = dyp[i] + GAMMA * h * ddy[n1, i]
-
-
-@njit(cache=True)
-def exit_steps(wts, dwts, wheel_start, past_end, past_start):
-    """Each vehicle's ``exit_step`` (``integrate_blocks``): the step after its last with a tyre on
-    the deck (a non-zero deck row weight ``wts`` or ``dwts``, (n_t, n_w, k)) if every tyre of it is
-    past the deck's far end at the run's end (``past_end``, (n_w,) bool); 0 if it is past already
-    at the start (``past_start``) and never on the deck; n_t otherwise."""
-    nt, nv = wts.shape[0], wheel_start.shape[0] - 1
-    out = np.full(nv, nt, np.int64)
-    for v in range(nv):
-        w0, w1 = wheel_start[v], wheel_start[v + 1]
-        if w1 == w0:
-            continue
-        gone, before = True, True
-        for w in range(w0, w1):
-            gone = gone and past_end[w]
-            before = before and past_start[w]
-        if not gone:
-            continue
-        last = -1
-        for n in range(nt - 1, -1, -1):
-            for w in range(w0, w1):
-                for i in range(wts.shape[2]):
-                    if wts[n, w, i] != 0.0 or dwts[n, w, i] != 0.0:
-                        last = n
-            if last >= 0:
-                break
-        if last >= 0:
-            out[v] = last + 1
-        elif before:
-            out[v] = 0
-    return out

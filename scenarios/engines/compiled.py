@@ -244,7 +244,7 @@ def vehicle_blocks(scenario: Scenario, prepared, rows) -> tuple[np.ndarray, np.n
 
     Raises ``ValueError`` when ``Scenario.channels`` may name a vehicle channel (module
     ``block_loop``: a vehicle's records after its exit are not its motion)."""
-    from .block_loop import exit_steps
+    from .table_kernels import exit_steps
 
     names = [p.name for p in scenario.passes]
     chosen = scenario.channels

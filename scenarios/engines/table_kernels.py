@@ -8,7 +8,8 @@ scipy code it replaces (no fast-math licences here: no reassociation, no fused m
 the tables are bit-identical (``tests/test_stream_speed.py`` compares them with
 ``np.array_equal``); what changes is that a window's tables take one pass over its points
 instead of some forty numpy passes and a spline call per path. ``TABLE_KERNELS`` is what
-``scenarios.crossing.prepare`` takes (``ContactTables(..., kernels=...)``).
+``scenarios.crossing.prepare`` takes (``ContactTables(..., kernels=...)``). ``exit_steps`` reads
+the deck rows for the step from which each vehicle is past the deck (``block_loop``).
 
 The spline: for x clipped to the grid, the interval i with x_i <= x < x_(i+1) (the last one at
 the grid's end), s = x - x_i and, with the interval's coefficients c_0 .. c_3 (highest power
@@ -162,3 +163,36 @@ class TableKernels:
 
 #: The kernels the compiled engine hands to ``prepare``.
 TABLE_KERNELS = TableKernels()
+
+
+@njit(cache=True)
+def exit_steps(wts, dwts, wheel_start, past_end, past_start):
+    """Each vehicle's ``exit_step`` (``block_loop.integrate_blocks``): the step after its last with a tyre on
+    the deck (a non-zero deck row weight ``wts`` or ``dwts``, (n_t, n_w, k)) if every tyre of it is
+    past the deck's far end at the run's end (``past_end``, (n_w,) bool); 0 if it is past already
+    at the start (``past_start``) and never on the deck; n_t otherwise."""
+    nt, nv = wts.shape[0], wheel_start.shape[0] - 1
+    out = np.full(nv, nt, np.int64)
+    for v in range(nv):
+        w0, w1 = wheel_start[v], wheel_start[v + 1]
+        if w1 == w0:
+            continue
+        gone, before = True, True
+        for w in range(w0, w1):
+            gone = gone and past_end[w]
+            before = before and past_start[w]
+        if not gone:
+            continue
+        last = -1
+        for n in range(nt - 1, -1, -1):
+            for w in range(w0, w1):
+                for i in range(wts.shape[2]):
+                    if wts[n, w, i] != 0.0 or dwts[n, w, i] != 0.0:
+                        last = n
+            if last >= 0:
+                break
+        if last >= 0:
+            out[v] = last + 1
+        elif before:
+            out[v] = 0
+    return out
