@@ -36,6 +36,7 @@ from .newmark_loop import (
     footing_force,
     gauss_solve,
     initial_state,
+    woodbury,
 )
 
 
@@ -118,24 +119,6 @@ def _steps(h, modes, ieff, rows, vehicles, lift, max_sets, out, blocks, pred, sy
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _woodbury(modes, y, t):
-    """``newmark_loop.woodbury`` with its scratch row ``t`` ((r,)) given (``_steps`` allocates nothing)."""
-    U, V, Wm = modes[2], modes[4], modes[5]
-    r = U.shape[1]
-    for i in range(r):
-        s = 0.0
-        for j in range(y.shape[0]):
-            s += U[j, i] * y[j]
-        t[i] = s
-    for i in range(r):
-        s = 0.0
-        for k in range(r):
-            s += Wm[i, k] * t[k]
-        for j in range(y.shape[0]):
-            y[j] -= V[j, i] * s
-
-
-@njit(cache=True, fastmath=FASTMATH, inline=INLINE)
 def _any(on, w0, w1):
     for w in range(w0, w1):
         if on[w]:
@@ -174,7 +157,7 @@ def _predict_blocks(h, n, modes, ieff, vehicles, blocks, out, pred, work):
         footing_force(modes, dqp, force)
         for j in range(q.shape[1]):
             aq0[j] += force[j] * ieff[j]
-        _woodbury(modes, aq0, work[4])
+        woodbury(modes, aq0, work[4])
     for v in range(exit_step.shape[0]):
         c0, c1 = cs[v], cs[v + 1]
         if n + 1 >= exit_step[v]:
@@ -295,7 +278,7 @@ def _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on,
                     on[w] = True
                     u, du, ddu, gq = _plate_row(rows, n1, w, g, c[w] * v[n1, w] * bh2, ieff, pred, G, E)
                     if modes[3].shape[0] > 0:
-                        _woodbury(modes, E[w], work[4])
+                        woodbury(modes, E[w], work[4])
             elif _gather(rows, n1, w, phi[w], dphi[w]):
                 on[w] = True
                 cv = c[w] * v[n1, w] * bh2
@@ -313,7 +296,7 @@ def _system_blocks(h, n1, ieff, modes, rows, vehicles, blocks, pred, system, on,
                     for j in range(m):
                         E[w, j] = phi[w, j] * ieff[j]
                 if modes[3].shape[0] > 0:  # E scaled by D^-1 with the footings' dashpots
-                    _woodbury(modes, E[w], work[4])
+                    woodbury(modes, E[w], work[4])
             p0 = W[w] + k[w] * (u + r[n1, w] - _rdot(B, w, yp, c0, c1))
             p0 += c[w] * (du + v[n1, w] * (ddu + dr[n1, w]) - _rdot(B, w, dyp, c0, c1))
             b[w] = p0 + gq - g * _rdot(B, w, ay0, c0, c1)

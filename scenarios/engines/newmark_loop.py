@@ -27,7 +27,10 @@ in the loop instead of tabulating Phi for every step and wheel: the same sums, i
 order (round-off).
 
 Arguments travel in tuples (see ``integrate``); every array is float64 or int64 and
-C-contiguous, so one compiled specialisation serves every scenario. The machine code is the
+C-contiguous, so one compiled specialisation serves every scenario. ``integrate`` makes every
+array, and its steps (``_steps``) run without numba's reference counting: each array view and
+tuple item of a step would cost an atomic increment and decrement (half the loop's time on the
+windows of ``examples/traffic_hour.py``; the histories are the same, bit for bit). The machine code is the
 host's (numba compiles for the CPU it runs on): on another CPU the sums may round differently.
 """
 
@@ -89,8 +92,7 @@ def integrate(h, modes, rows, vehicles, lift, max_sets, out):
     (status, step, contact sets tried over the run)
     """
     q, y, P = out[0], out[3], out[6]
-    nt, m = q.shape
-    nw, ny = P.shape[1], y.shape[1]
+    m, nw, ny = q.shape[1], P.shape[1], y.shape[1]
     initial_state(modes, rows, vehicles, lift, out)
     eff = 1.0 + GAMMA * h * modes[1] + BETA * h * h * modes[0]
     pred = (np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(ny), np.zeros(ny), np.zeros(ny))
@@ -100,10 +102,20 @@ def integrate(h, modes, rows, vehicles, lift, max_sets, out):
     contact = np.ones(nw, np.bool_)
     for w in range(nw):
         contact[w] = P[0, w] > 0.0 or not lift
+    work = (np.zeros(ny), np.zeros(m), np.zeros(modes[2].shape[1]))
+    return _steps(h, modes, eff, rows, vehicles, lift, max_sets, out, pred, system, solve, deck, contact, work)
+
+
+@njit(cache=True, fastmath=FASTMATH, _nrt=False)
+def _steps(h, modes, eff, rows, vehicles, lift, max_sets, out, pred, system, solve, deck, contact, work):
+    """Steps 1 .. n_t - 1 of ``integrate`` in the arrays it made (``work``: scratch rows for the
+    vehicles' forces and the footings), compiled without numba's reference counting (nothing is
+    allocated here; ``block_loop``'s module docstring says what that saves)."""
+    nt, P = out[0].shape[0], out[6]
     tried = 0
     for n in range(nt - 1):
-        _predict(h, n, modes, eff, vehicles, out, pred)
-        n_on = _system(h, n + 1, eff, modes, rows, vehicles, pred, system, deck, solve[0])
+        _predict(h, n, modes, eff, vehicles, out, pred, work)
+        n_on = _system(h, n + 1, eff, modes, rows, vehicles, pred, system, deck, solve[0], work[2])
         status, sets = _contact_loads(system[4], solve, contact, lift, max_sets, P[n + 1])
         tried += sets
         if status != OK:
@@ -175,7 +187,7 @@ def initial_state(modes, rows, vehicles, lift, out):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _predict(h, n, modes, eff, vehicles, out, pred):
+def _predict(h, n, modes, eff, vehicles, out, pred, work):
     """Newmark predictors at step n + 1 and the accelerations with zero wheel loads:
     qp, dqp, aq0 = D^-1 r_q; yp, dyp, ay0 = A^-1 (r_y + couples - B^T W)."""
     om2, damp = modes[0], modes[1]
@@ -188,16 +200,18 @@ def _predict(h, n, modes, eff, vehicles, out, pred):
         dqp[j] = dq[n, j] + h * (1.0 - GAMMA) * ddq[n, j]
         aq0[j] = -(damp[j] * dqp[j] + om2[j] * qp[j]) / eff[j]
     if modes[3].shape[0] > 0:  # footing dashpots: a_q0 = D^-1 (r_q - U diag(c) U^T dqp)
-        force = np.zeros(q.shape[1])
+        force = work[1]
+        for j in range(q.shape[1]):
+            force[j] = 0.0
         footing_force(modes, dqp, force)
         for j in range(q.shape[1]):
             aq0[j] += force[j] / eff[j]
-        woodbury(modes, aq0)
+        woodbury(modes, aq0, work[2])
     ny = y.shape[1]
     for i in range(ny):
         yp[i] = y[n, i] + h * dy[n, i] + h2 * (0.5 - BETA) * ddy[n, i]
         dyp[i] = dy[n, i] + h * (1.0 - GAMMA) * ddy[n, i]
-    ry = np.zeros(ny)
+    ry = work[0]
     for i in range(ny):
         ry[i] = couples[n + 1, i] - _dot(Cy[i], dyp) - _dot(Ky[i], yp)
         for w in range(W.shape[0]):
@@ -207,7 +221,7 @@ def _predict(h, n, modes, eff, vehicles, out, pred):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline=INLINE)
-def _system(h, n1, eff, modes, rows, vehicles, pred, system, deck, Mm):
+def _system(h, n1, eff, modes, rows, vehicles, pred, system, deck, Mm, t):
     """The wheel-load system of step n1: the rows of the wheels on the deck (their indices in
     ``deck``; E scaled by D^-1), b, and M = G D^-1 E^T + g B A^-1 B^T. Returns how many wheels
     are on the deck."""
@@ -233,7 +247,7 @@ def _system(h, n1, eff, modes, rows, vehicles, pred, system, deck, Mm):
                 gq += G[w, j] * aq0[j]
                 E[w, j] /= eff[j]
             if modes[3].shape[0] > 0:  # E scaled by D^-1 with the footings' dashpots
-                woodbury(modes, E[w])
+                woodbury(modes, E[w], t)
         p0 = (
             W[w] + k[w] * (u + r[n1, w] - _dot(B[w], yp)) + c[w] * (du + v[n1, w] * (ddu + dr[n1, w]) - _dot(B[w], dyp))
         )
@@ -342,11 +356,11 @@ def footing_force(modes, dq, out):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def woodbury(modes, y):
-    """y <- y - V Wm U^T y: from diag(eff)^-1 x to D^-1 x (Woodbury's identity)."""
+def woodbury(modes, y, t):
+    """y <- y - V Wm U^T y: from diag(eff)^-1 x to D^-1 x (Woodbury's identity); ``t`` a scratch
+    row (r,)."""
     U, V, Wm = modes[2], modes[4], modes[5]
     r = U.shape[1]
-    t = np.zeros(r)
     for i in range(r):
         t[i] = _dot(U[:, i], y)
     for i in range(r):
