@@ -49,7 +49,8 @@ def _bench_long() -> dict:
         pick = {"wall": r"per wall second (\d+),", "core": r"per core (\d+) \(target", "cpu": r"per CPU second (\d+);",
                 "year": r"per core: ([\d.]+) h", "write": r"writing the files ([\d.]+) s",
                 "memory": r"peak memory of a worker (\d+) MiB", "load0": r"load average ([\d.]+) before",
-                "load1": r"([\d.]+) after"}  # fmt: skip
+                "load1": r"([\d.]+) after", "chunk_wall": r"chunks and merge ([\d.]+) s wall",
+                "chunk_cpu": r" s wall, ([\d.]+) s CPU"}  # fmt: skip
         out[n] = {k: re.search(rx, line).group(1) for k, rx in pick.items()}
     out["full"] = re.search(r"full ([\d.]+) stream s per CPU s, fatigue-fast (\d+); ratio ([\d.]+)", text).groups()
     out["fixed"] = re.search(r"the spec file ([\d.]+) s, the kernel's loading ([\d.]+) s", text).groups()
@@ -69,6 +70,13 @@ def _long_rates() -> tuple:
     return (one["load0"], two["load1"], one["wall"], one["cpu"], two["core"], two["cpu"], two["year"])
 
 
+def _long_cores() -> tuple:
+    two = _bench_long()[2]
+    assert float(two["chunk_cpu"]) < 2 * float(two["chunk_wall"])  # "not the two cores"
+    assert float(two["cpu"]) > 550  # "per CPU second they are above the 550"
+    return two["chunk_cpu"], two["chunk_wall"]
+
+
 def _long_full() -> tuple:
     full, fast, ratio = _bench_long()["full"]
     assert float(ratio) > 1  # the grade is the faster
@@ -78,7 +86,7 @@ def _long_full() -> tuple:
 def _long_paired() -> tuple:
     b = _bench_long()
     pairs, lo, hi, per_s, q1, q3, per_window, w1, w3, bench, c_lo, c_hi, mean = b["paired"]
-    assert float(w1) <= 1.0 <= float(w3)  # "the ratio per window is 1 within the noise" (its quartiles)
+    assert float(per_window) < float(per_s)  # "per window the ratio is smaller" (the chunks' more windows)
     assert float(bench) < float(c_lo)  # "more windows per stream second" in every chunk
     return (pairs, lo, hi, per_s, q1, q3, per_window, bench, c_lo, c_hi, mean)
 
@@ -112,9 +120,9 @@ def _road_synthesis() -> tuple:
 def _year_speed() -> tuple:
     b = _bench_year()
     fast = b["fatigue-fast cpu"]
-    assert b["fatigue-fast year_h"] > 8 and fast < 550  # the docs say 550 per core is not reached
+    assert b["fatigue-fast year_h"] <= 8 and fast > 550  # the docs say it is above 550 per CPU second
     return (f"{fast:.0f}", f"{b['fatigue cpu']:.0f}", f"{b['cpu_full']:.0f}", f"{b['fatigue-fast year_h']:.0f}",
-            f"{550 / fast:.1f}", f"{1 / b['fatigue-fast ratio']:.2f}", f"{b['fatigue-fast ratio']:.2f}",
+            f"{fast / 550:.2f}", f"{1 / b['fatigue-fast ratio']:.2f}", f"{b['fatigue-fast ratio']:.2f}",
             f"{fast / b['cpu_full']:.1f}")  # fmt: skip
 
 
@@ -238,7 +246,8 @@ QUOTES = [
         "docs/traffic-streams.md",
         "A longer paired run (`--workers --full-minutes 0 --pairs 16`, "
         "[traffic-year/bench_long_stream_pairs.txt](traffic-year/bench_long_stream_pairs.txt)): {} pairs at load "
-        "{} to {}, per stream second {} (quartiles {} to {}), per window {} (quartiles {} to {}).",
+        "{} to {}, per stream second {} (quartiles {} to {}), per window {} (quartiles {} to {}): per window 1 within "
+        "its quartiles.",
         _long_pairs,
     ),
     Quote(
@@ -252,6 +261,12 @@ QUOTES = [
     ),
     Quote(
         "docs/traffic-streams.md",
+        "The two workers had {} s of CPU time in {} s of wall time, not the two cores: per wall second per core "
+        "they show the others' load, per CPU second they are above the 550 stream seconds of a year in 8 hours",
+        _long_cores,
+    ),
+    Quote(
+        "docs/traffic-streams.md",
         "On the same vehicles (the first six minutes of the first chunk, CPU time) the full model (120 modes, 1 "
         "ms) ran {} stream seconds per CPU second and the fast grade {}: {} times faster.",
         _long_full,
@@ -261,7 +276,9 @@ QUOTES = [
         "Measured in turn in one process ({} pairs, load average {} to {}), a 60-minute chunk through `run_chunk`"
         " took {} times the CPU time per stream second of `bench_year`'s six minutes through `run_stream` "
         "(quartiles {} to {}), {} times per window. The eight hours hold more windows per stream second than "
-        "`bench_year`'s six minutes (`bench_year`'s {} against {} to {} in the chunks, mean {})",
+        "`bench_year`'s six minutes (`bench_year`'s {} against {} to {} in the chunks, mean {}): each window costs its "
+        "own Python set-up, so the six minutes are a light sample by about the ratio of the two, and per window the "
+        "ratio is smaller.",
         _long_paired,
     ),
     Quote(
@@ -280,9 +297,10 @@ QUOTES = [
     Quote(
         "docs/traffic-streams.md",
         '`"fatigue-fast"` runs {} stream seconds, `"fatigue"` {} and the full stream {}; a year of two-lane '
-        "traffic on the 2 cores, two workers at the fast rate, projects to about {} hours: the 550 stream seconds per "
-        "wall second per core of a year in 8 hours are not reached (a factor {} short). Its wall time is {} of the "
-        "full stream's in that run (ratio {}; per CPU second the ratio is {})",
+        "traffic on the 2 cores, two workers at the fast rate, projects to about {} hours: above the 550 stream "
+        "seconds per second per core of a year in 8 hours (a factor {} over), on a core of its own; through `vbi "
+        "traffic`, on the shared machine, see the next section. Its wall time is {} of the full stream's in that "
+        "run (ratio {}; per CPU second the ratio is {})",
         _year_speed,
     ),
     Quote(
