@@ -49,7 +49,7 @@ def bare_loop(scenario, loop=newmark_loop, states: list | None = None) -> float:
     out = tuple(np.zeros((nt, modal.n_modes)) for _ in range(3)) + tuple(np.zeros((nt, ny)) for _ in range(3))
     out[3][0] = vehicle["y0"]
     out += (np.zeros((nt, nw)),)
-    modes = (np.ascontiguousarray(modal.omega**2), np.ascontiguousarray(modal.modal_damping))
+    modes = compiled._modes(modal, h)  # the kernel's modes, with the footings' (none here) Woodbury factors
     arrays = tuple(vehicle[k] for k in compiled.VEHICLE_ARRAYS)
     t0 = time.perf_counter()
     status, _, _ = loop.integrate(h, modes, rows, arrays, scenario.tyre_lift_off, 32, out)
