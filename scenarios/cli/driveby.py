@@ -24,7 +24,8 @@ WRITES = {
     "spectra_*.png": "the contact-point spectra per bridge",
     "error_*.png": "error against speed per method and road class",
     "floor.csv": "with --floor: per bridge and class, the one-pass floor, the study's errors, the passes needed",
-    "reach.csv": "with --floor: every pass of the fresh-road run at distinct speeds, and its average",
+    "reach.csv": "with --floor: every pass of the fresh-road run at distinct speeds, its average, and the surveys "
+    "(plain and matched) on those roads",
     "floor.md": "with --floor: the report",
 }
 
@@ -72,7 +73,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     extra = " ".join(f"{b}:{sensor}" for b, sensor in d.survey_extra)
     p.add_argument("--survey", type=int, default=d.survey,
                    help="passes of the averaged distinct-speed survey about each nominal speed, no other traffic, "
-                   f"method 'survey' (default: {d.survey}; 0: none)")  # fmt: skip
+                   f"methods 'survey' and 'matched' (default: {d.survey}; 0: none)")  # fmt: skip
     p.add_argument(
         "--survey-extra",
         nargs="*",
@@ -82,8 +83,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--floor", type=Path, default=None, metavar="DRIVEBY.csv",
                    help="instead of the study: the floor of the rough-road target from a study's driveby.csv, what "
-                   "it takes to reach it, and a run of that on fresh roads; writes floor.csv, reach.csv, floor.md "
-                   "(default: off)")  # fmt: skip
+                   "it takes to reach it, a run of that and of the surveys on fresh roads; writes floor.csv, "
+                   "reach.csv, floor.md (default: off)")  # fmt: skip
     p.add_argument("--short", action="store_true",
                    help="a quick grid: the beam and the paper bridge (or only --bridge-file, --bridges given none), "
                    "smooth and A roads, 2 and 10 m/s, two passes, a survey of five, two-axle car, no traffic, "
