@@ -181,7 +181,7 @@ def test_committed_study_smooth_road_numbers():
     single = ("body", "contact", "residual")
     for bridge in ("paper", "girder_30_30"):  # the worst single-pass answer of each method: 12-24 %
         worst = [w for (sig, met, _), (w, *_) in smooth_bounds(rows, bridge).items()
-                 if met not in ("peak-average", "survey")]  # fmt: skip
+                 if met not in ("peak-average", "survey", "matched")]  # fmt: skip
         found = [w for w in worst if np.isfinite(w)]  # SSI-COV finds none on some
         assert len(found) >= 4 and 0.12 < min(found) and max(found) < 0.245
     peak = [b for br in ("beam", "beam40") for (sig, met, _), (*_, b) in smooth_bounds(rows, br).items()
@@ -216,12 +216,12 @@ def test_blind_of_an_average_is_its_passes_root_mean_square_gain():
     # 2 m/s (f tau = 4.02) the pass is blind (0.14), at 1.8 and 2.2 m/s it is not (1.99, 1.76);
     # the average of the three keeps the root mean square of their gains, above 0.5: not blind
     from scenarios.driveby.residual import blind_factor
-    from scenarios.driveby.runs import _blind_average
+    from scenarios.driveby.runs import blind_average
 
     lags = [(2.7, v) for v in (2.0, 1.8, 2.2)]
     gains = [blind_factor(2.98, *lag) for lag in lags]
     assert gains[0] < 0.5 < min(gains[1:])
-    (found,) = _blind_average([Identification(2.98, 10.0)], lags, [2.98])
+    (found,) = blind_average([Identification(2.98, 10.0)], lags, [2.98])
     assert np.sqrt(np.mean(np.square(gains))) > 0.5 and found.trusted
-    (alone,) = _blind_average([Identification(2.98, 10.0)], lags[:1], [2.98])
+    (alone,) = blind_average([Identification(2.98, 10.0)], lags[:1], [2.98])
     assert alone.flags == ("blind",)
