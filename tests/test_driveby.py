@@ -294,3 +294,16 @@ def test_committed_study_reproduces():
         c = committed[tuple(r[k] for k in key)]
         assert r["flag"] == c["flag"]
         assert r["f_identified [Hz]"] == pytest.approx(c["f_identified [Hz]"], rel=1e-5, nan_ok=True)
+
+
+def test_the_targets_table_says_when_its_grid_holds_no_target_row_or_every_method_failed():
+    # a grid of the smooth road alone (vbi driveby --roads smooth) has no rough-road target's rows:
+    # the row says so (it raised KeyError 'signal'); a grid where every answer is flagged names no best
+    from scenarios.driveby.report import target_lines
+
+    rows = [r for r in committed_rows() if r["bridge"] == "paper"]
+    (line,) = target_lines([r for r in rows if r["road"] == "smooth"], ["paper"])[2:]
+    assert "| paper | not in this study's grid |" in line
+    failed = [{**r, "flag": "snr"} for r in rows]
+    (line,) = target_lines(failed, ["paper"])[2:]
+    assert "| paper | none: every method's median failed | failed | failed | 100 | no |" in line

@@ -67,11 +67,16 @@ def target_lines(rows, bridges) -> list[str]:
         t = s.rough_target(rows, b)
         sm = s.smooth_target(rows, b)
         worst = max(x[0] for x in sm.values()) if sm else float("nan")
+        smooth = f"{_pct(worst)} | {_yes(all(m for _, m in sm.values())) if sm else '-'}"
+        if not t:  # the grid holds no class A or B road at <= 10 m/s without other traffic
+            lines.append(f"| {b} | not in this study's grid | - | - | - | - | {smooth} | {_survey_met(rows, b)} |")
+            continue
         best = s.method_label((t["signal"], t["method"], t["sensor"]))
+        if np.isinf(t["median"]):  # every method's median failed: none is the best
+            best = "none: every method's median failed"
         lines.append(
             f"| {b} | {best} | {_pct(t['median'])} | {_pct(t['worst'])} "
-            f"| {100 * t['flagged']:.0f} | {_yes(t['met'])} | {_pct(worst)} | {_yes(all(m for _, m in sm.values()))} "
-            f"| {_survey_met(rows, b)} |"
+            f"| {100 * t['flagged']:.0f} | {_yes(t['met'])} | {smooth} | {_survey_met(rows, b)} |"
         )
     return lines
 
