@@ -12,11 +12,11 @@ from pathlib import Path
 
 from bridge_ffrf.files import write_text_atomic
 
-#: The compile time [s] announced when none has been measured on this machine yet: 24 s measured
-#: here for both loops (2 cores, load 4.2 to 4.7; ``python -c "from scenarios.engines.warm import
-#: warm_up; warm_up()"`` after deleting ``scenarios/engines/__pycache__/newmark_loop*`` and
-#: ``block_loop*``).
-DEFAULT_COMPILE_S = 24.0
+#: The compile time [s] announced when none has been measured on this machine yet: 38 s of CPU
+#: measured here for both loops (2 cores, load 3.1 to 4.4; ``NUMBA_CACHE_DIR=EMPTY
+#: python -c "from scenarios.engines.warm import warm_up; warm_up()"``), 30 s in the same minutes
+#: before the loops' steps were compiled apart without reference counting.
+DEFAULT_COMPILE_S = 38.0
 
 
 def _cache_dir() -> Path | None:
