@@ -252,8 +252,10 @@ def test_docs_quote_the_committed_study():
     rows = committed_rows()
     text = (ROOT / "docs" / "driveby.md").read_text()
     bridges = list(dict.fromkeys(r["bridge"] for r in rows))
-    surveys = [line for line in survey_lines(rows, bridges, 11)[2:] if line.split(" | ")[3] in ("2", "10")]
-    assert len(surveys) == 20  # at 2 and 10 m/s: 4 bridges and the truck, the survey and the matched stack
+    quoted = {"survey": ("2", "10"), "matched": ("2", "5", "10")}  # the docs' survey and matched tables
+    cells = [(line, line.split(" | ")) for line in survey_lines(rows, bridges, 11)[2:]]
+    surveys = [line for line, c in cells if c[3] in quoted[c[2]]]
+    assert len(surveys) == 25  # 4 bridges and the truck: the survey at 2 and 10 m/s, the matched stack at 2, 5, 10
     for line in target_lines(rows, bridges)[2:] + flag_lines(rows, bridges)[2:] + surveys:
         assert line in text, line
     generated = (ROOT / "docs" / "driveby" / "driveby.md").read_text()
@@ -296,14 +298,17 @@ def test_committed_study_reproduces():
         assert r["f_identified [Hz]"] == pytest.approx(c["f_identified [Hz]"], rel=1e-5, nan_ok=True)
 
 
-def test_the_targets_table_says_when_its_grid_holds_no_target_row_or_every_method_failed():
+def test_the_tables_say_when_the_grid_holds_no_target_row_or_every_method_failed():
     # a grid of the smooth road alone (vbi driveby --roads smooth) has no rough-road target's rows:
     # the row says so (it raised KeyError 'signal'); a grid where every answer is flagged names no best
-    from scenarios.driveby.report import target_lines
+    from scenarios.driveby.report import survey_lines, target_lines
 
     rows = [r for r in committed_rows() if r["bridge"] == "paper"]
-    (line,) = target_lines([r for r in rows if r["road"] == "smooth"], ["paper"])[2:]
+    smooth = [r for r in rows if r["road"] == "smooth"]
+    (line,) = target_lines(smooth, ["paper"])[2:]
     assert "| paper | not in this study's grid |" in line
+    surveys = survey_lines(smooth, ["paper"], 11)[2:]  # the survey's table, on the smooth road alone
+    assert surveys and all(line.endswith("| - / - | - |") for line in surveys)
     failed = [{**r, "flag": "snr"} for r in rows]
     (line,) = target_lines(failed, ["paper"])[2:]
     assert "| paper | none: every method's median failed | failed | failed | 100 | no |" in line

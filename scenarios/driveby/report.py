@@ -174,11 +174,12 @@ def survey_lines(rows, bridges, passes: int) -> list[str]:
             for method in s.SURVEY_METHODS:
                 for v in sorted({r["speed [m/s]"] for r in on if r["method"] == method}):
                     at = {(r["road"]): r for r in s.select(on, sensor=sensor, method=method, **{"speed [m/s]": v})}
-                    t = s.survey_target(rows, b, sensor, v, method)
-                    met = _yes(t["met"]) if v <= s.ROUGH_TARGET["speed"] else "-"
+                    t = s.survey_target(rows, b, sensor, v, method)  # {} without a class A or B survey
+                    met = _yes(t["met"]) if t and v <= s.ROUGH_TARGET["speed"] else "-"
+                    score = f"{_pct(t['median'])} / {_pct(t['worst'])}" if t else "- / -"
                     cells = " | ".join(_signed(at.get(road)) for road in ROADS)
                     lines.append(f"| {b} | {sensor} | {method} | {v:g} | {low * v:.3g}-{high * v:.3g} | {cells} "
-                                 f"| {_pct(t['median'])} / {_pct(t['worst'])} | {met} |")  # fmt: skip
+                                 f"| {score} | {met} |")  # fmt: skip
     return lines
 
 
