@@ -55,6 +55,22 @@ def test_weakened_changes_only_the_named_elements_in_the_zone_and_no_mass():
     assert abs(weak.M - sound.M).max() == 0.0  # the mass is not touched
 
 
+
+def test_weakened_twice_keeps_each_zones_loss():
+    # two zones weakened one after the other: each zone's elements keep their own loss (the second
+    # call wrote over the first zone's weakened material before: its 0.2 became 0.5); E exactly
+    # (1 - loss) times the sound one, so to round-off of one product
+    model = _beam()
+    twice = weakened(weakened(model, 0.2, (2.0, 8.0), ["beam"]), 0.5, (15.0, 20.0), ["beam"])
+    mid = model.node_xyz[model.beam_nodes, 0].mean(axis=1)
+    E = model.materials[model.beam_sections["beam"].material].E
+    e_of = np.array([twice.materials[twice.beam_sections[s].material].E for s in twice.beam_section])
+    first, second = (mid >= 2.0) & (mid <= 8.0), (mid >= 15.0) & (mid <= 20.0)
+    assert first.any() and second.any()
+    assert e_of[first] == pytest.approx(0.8 * E, rel=1e-15) and e_of[second] == pytest.approx(0.5 * E, rel=1e-15)
+    assert e_of[~(first | second)] == pytest.approx(E, rel=0.0)
+
+
 def test_weakened_rejects_bad_input():
     model = paper_bridge("pin", "WO")
     with pytest.raises(ValueError, match="loss must be below 1"):

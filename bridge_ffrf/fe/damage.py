@@ -62,21 +62,34 @@ def weakened(model: BridgeModel, loss: float, zone: tuple[float, float], section
         raise ValueError(f"weakened.zone {zone} holds no element of the sections {list(names)} of {model.name!r}")
     materials = dict(model.materials)
     beams, shells = dict(model.beam_sections), dict(model.shell_sections)
+    suffix = _free_suffix(model, names)
     for table in (beams, shells):
         for name in [n for n in names if n in table]:
             sound = table[name]
             mat = materials[sound.material]
-            materials[sound.material + SUFFIX] = dataclasses.replace(mat, E=mat.E * (1 - loss))
-            table[name + SUFFIX] = dataclasses.replace(sound, material=sound.material + SUFFIX)
+            materials[sound.material + suffix] = dataclasses.replace(mat, E=mat.E * (1 - loss))
+            table[name + suffix] = dataclasses.replace(sound, material=sound.material + suffix)
     return dataclasses.replace(
         model,
         name=f"{model.name}{SUFFIX}",
         materials=materials,
         beam_sections=beams,
         shell_sections=shells,
-        beam_section=tuple(s + SUFFIX if d else s for s, d in zip(model.beam_section, beam_in, strict=True)),
-        shell_section=tuple(s + SUFFIX if d else s for s, d in zip(model.shell_section, shell_in, strict=True)),
+        beam_section=tuple(s + suffix if d else s for s, d in zip(model.beam_section, beam_in, strict=True)),
+        shell_section=tuple(s + suffix if d else s for s, d in zip(model.shell_section, shell_in, strict=True)),
     )
+
+
+def _free_suffix(model: BridgeModel, names) -> str:
+    """``SUFFIX``, or ``SUFFIX`` and a number where a model weakened before holds those names: a
+    second zone gets copies of its own, so that the first zone keeps its loss."""
+    taken = {*model.materials, *model.beam_sections, *model.shell_sections}
+    sections = {**model.beam_sections, **model.shell_sections}
+    stems = {*names, *(sections[n].material for n in names)}
+    k = 1
+    while any(stem + (SUFFIX if k == 1 else f"{SUFFIX}{k}") in taken for stem in stems):
+        k += 1
+    return SUFFIX if k == 1 else f"{SUFFIX}{k}"
 
 
 def _inside(section_of, mid_x, names, zone) -> np.ndarray:
