@@ -15,10 +15,24 @@ from scenarios.driveby.study import speed_factors
 FS = 100.0  # [Hz] the synthetic records' rate
 
 
-def sine_shape(half_wave: float, half_waves: int):
+class SineShape(tuple):
+    """(x [m], phi [-]), the table ``matched`` reads, and ``k`` = pi / L_k [1/m], the sine's own
+    wavenumber: the records below take phi and its derivatives from it, not from the table."""
+
+    k: float
+
+    def exact(self, position):
+        """phi, phi' [1/m], phi'' [1/m^2] of sin(k x), in closed form."""
+        s, c = np.sin(self.k * position), np.cos(self.k * position)
+        return s, self.k * c, -self.k**2 * s
+
+
+def sine_shape(half_wave: float, half_waves: int) -> SineShape:
     """(x [m], phi [-]) of sin(pi x / L_k) over ``half_waves`` half-waves of ``half_wave`` [m]."""
     x = np.linspace(0.0, half_wave * half_waves, 801)
-    return x, np.sin(np.pi * x / half_wave)
+    shape = SineShape((x, np.sin(np.pi * x / half_wave)))
+    shape.k = np.pi / half_wave
+    return shape
 
 
 def moving_record(f, speed, shape, zeta=0.0, noise=0.0, seed=0, phase=0.3):
@@ -28,7 +42,7 @@ def moving_record(f, speed, shape, zeta=0.0, noise=0.0, seed=0, phase=0.3):
     x_end = shape[0][-1]
     t = np.arange(int(x_end / speed * FS)) / FS
     position = speed * t
-    phi, d1, d2 = shape_terms(shape, position)
+    phi, d1, d2 = shape.exact(position)  # the closed form, independent of matched.shape_terms' spline
     w = 2 * np.pi * f
     # q and its derivatives, q = exp(-a t) cos(w t + phase), a = zeta w
     a = zeta * w
@@ -56,7 +70,7 @@ def test_the_fourier_form_is_the_least_squares_projection():
     t = np.arange(int(60.0 / speed * FS)) / FS
     x = rng.standard_normal(len(t))
     f, e = matched_power(x, FS, speed * t, speed, shape, 0.01)
-    phi, d1, d2 = shape_terms(shape, speed * t)
+    phi, d1, d2 = shape_terms(shape, speed * t)  # the same basis: this checks the Fourier algebra
     for k in (37, 123, 300, len(f) - 1):
         w = 2 * np.pi * f[k]
         g = (speed**2 * d2 + 2j * w * speed * d1 - w**2 * phi) * np.exp(1j * w * t)
@@ -66,9 +80,26 @@ def test_the_fourier_form_is_the_least_squares_projection():
         assert e[k] == pytest.approx(float(x @ basis @ coef), rel=1e-9)
 
 
+
+@pytest.mark.parametrize(("half_wave", "half_waves"), [(30.0, 2), (25.0, 1)])
+def test_the_shape_terms_are_the_sines_derivatives(half_wave, half_waves):
+    # matched.shape_terms (a cubic spline through the table) against sin(k x)'s closed-form
+    # derivatives, within the cubic spline's error bounds at the table's step h (Hall & Meyer 1976,
+    # "Optimal error bounds for cubic spline interpolation", J. Approx. Theory 16, 58-67):
+    # 5/384 h^4, h^3 / 24 and 3/8 h^2 times the fourth derivative's largest modulus, k^4
+    shape = sine_shape(half_wave, half_waves)
+    k, h = shape.k, shape[0][1] - shape[0][0]
+    position = np.linspace(0.0, half_wave * half_waves, 3001)
+    bounds = (5 / 384 * h**4 * k**4, h**3 / 24 * k**4, 3 / 8 * h**2 * k**4)
+    for got, exact, bound in zip(shape_terms(shape, position), shape.exact(position), bounds, strict=True):
+        assert np.max(np.abs(got - exact)) < bound
+
+
 @pytest.mark.parametrize(
     ("f", "half_wave", "half_waves", "nominal", "biased"),
     [
+        # "biased": below the model records' bias of the plain survey (+4.36 % and +0.94 %, the docs' table
+        # "where the bias comes from"), with room for the noise: fails if the plain survey stops being biased
         (2.98, 30.0, 2, 10.0, 0.03),  # the 30 + 30 m girder's mode 1: two half-waves, the plain survey on a line
         (2.52, 25.0, 1, 10.0, 0.006),  # the 25 m beam's: one half-wave, the upper line weighted by f^2
     ],
@@ -210,3 +241,19 @@ def test_docs_numbers_of_the_matched_survey():
     assert max(abs(r["error [-]"]) for r in fresh) < 0.028 + 5e-4  # 2.8 % worst, the flags set aside
     at_10 = collections.Counter(r["flag"] for r in fresh if r["speed [m/s]"] == 10.0)
     assert at_10 == {"ok": 14, "spread": 11, "snr+spread": 4, "snr": 1}
+
+
+def test_matched_refuses_records_off_the_shape_and_bad_bands():
+    # the spline is not extrapolated past the shape's table, lengths must agree, and a band must be
+    # (low, high) holding frequencies of the stack: each a ValueError naming the field
+    shape = sine_shape(25.0, 1)
+    x, position = moving_record(2.52, 10.0, shape)
+    with pytest.raises(ValueError, match="position: the sensor's positions"):
+        matched_power(x, FS, position + 5.0, 10.0, shape)
+    with pytest.raises(ValueError, match="position must have shape"):
+        matched_power(x, FS, position[:-1], 10.0, shape)
+    records = [(x, position, 10.0)]
+    with pytest.raises(ValueError, match="band must be"):
+        identify_matched(records, FS, (3.0, 2.0), shape, warn=False)
+    with pytest.raises(ValueError, match="band"):
+        identify_matched(records, FS, (2.5, 2.5001), shape, warn=False)

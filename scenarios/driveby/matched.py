@@ -109,7 +109,9 @@ def matched_power(x, fs: float, position, speed: float, shape, grid: float = DEF
     v.positive("matched_power", "fs", fs, "Hz")
     v.positive("matched_power", "speed", speed, "m/s")
     v.positive("matched_power", "grid", grid, "Hz")
-    x = np.asarray(x, float)
+    x = v.array("matched_power", "x", x, shape=(None,))
+    position = v.array("matched_power", "position", position, shape=(len(x),))
+    _check_on_shape("matched_power", shape, position)
     phi, d1, d2 = shape_terms(shape, position)
     a, b, c = speed**2 * d2, 2 * speed * d1, phi
     nfft = max(len(x), int(np.ceil(fs / grid)))
@@ -133,6 +135,25 @@ def matched_power(x, fs: float, position, speed: float, shape, grid: float = DEF
     with np.errstate(divide="ignore", invalid="ignore"):  # f = 0: the sine's basis vanishes
         e = (ss * bc**2 - 2 * cs * bc * bs + cc * bs**2) / det
     return f, np.where(det > 1e-12 * g2**2, e, 0.0)
+
+
+def _check_on_shape(owner: str, shape, position) -> None:
+    """The positions [m] lie on the shape's table (x ascending): the spline is not extrapolated."""
+    xs = v.array(owner, "shape[0] (x)", shape[0], shape=(None,))
+    if len(xs) < 2 or np.any(np.diff(xs) <= 0):
+        raise ValueError(f"{owner}.shape: x [m] must hold two or more ascending points, got {xs[:4]}...")
+    slack = 1e-9 * max(1.0, xs[-1] - xs[0])
+    if position.size and (position.min() < xs[0] - slack or position.max() > xs[-1] + slack):
+        raise ValueError(f"{owner}.position: the sensor's positions {position.min():g} .. {position.max():g} m "
+                         f"leave the shape's x = {xs[0]:g} .. {xs[-1]:g} m; give the record on the deck "
+                         "only")  # fmt: skip
+
+
+def _check_band(owner: str, band) -> tuple[float, float]:
+    edges = v.numbers_(owner, "band", band, low=0.0, low_open=True, unit="Hz")
+    if len(edges) != 2 or not edges[0] < edges[1]:
+        raise ValueError(f"{owner}.band must be (low, high) [Hz] with low < high, got {tuple(band)!r}")
+    return edges
 
 
 def _decimated(x, position, fs: float, band):
@@ -160,6 +181,7 @@ def matched_stack(records, fs: float, band, shape, grid: float = DEFAULT_GRID):
     pass (x (n,), position (n,) [m], speed [m/s]), padded alike to the longest."""
     if len(records) < 1:
         raise ValueError("matched_stack: needs one or more passes")
+    band = _check_band("matched_stack", band)
     step = common_grid(records, fs, band, grid)
     each, scales = [], []
     for x, position, speed in records:
@@ -200,6 +222,9 @@ def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
     """
     f, stack, each, scales = matched_stack(records, fs, band, shape)
     inside = np.nonzero((f >= band[0]) & (f <= band[1]))[0]
+    if len(inside) < 3:
+        raise ValueError(f"identify_matched.band {tuple(band)!r} Hz holds {len(inside)} of the stack's frequencies "
+                         f"({f[1] - f[0]:.3g} Hz apart, up to {f[-1]:.3g} Hz): widen it or sample faster")  # fmt: skip
     k = inside[np.argmax(stack[inside])]
     f_id = pick_peak(f, np.sqrt(stack), band)
     edge = bool(k in (inside[0], inside[-1]))
