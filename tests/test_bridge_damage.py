@@ -128,3 +128,17 @@ def test_paper_deck_flexibility_matches_the_modal_models_static_flexibility():
         return (w / (2 * np.pi * r.frequencies_hz) ** 2) @ w.T
 
     assert np.max(np.abs((modal(damaged) - modal(model)) - df)) < 1e-4 * np.max(np.abs(df))
+
+
+def test_the_zones_refuse_what_they_would_ignore():
+    # a deck point off the deck's width, a zero step, a weaken given to a beam (which
+    # bridges.damaged_beam weakens): each a ValueError, where they were accepted or ignored
+    from scenarios.driveby.damage_zones import candidate_centres, zone_changes
+
+    model = _beam()
+    with pytest.raises(ValueError, match="off the deck's width"):
+        deck_flexibility(model, [5.0, 10.0], 50.0)
+    with pytest.raises(ValueError, match="step"):
+        candidate_centres(L, 6.25, 0.0)
+    with pytest.raises(ValueError, match="give no weaken"):
+        zone_changes(model, 6.25, weaken=lambda m, loss, zone: m)

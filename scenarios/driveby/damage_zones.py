@@ -128,6 +128,13 @@ def deck_flexibility(model, x, y) -> np.ndarray:
         raise ValueError(
             f"deck_flexibility: points at x {x.min():g} .. {x.max():g} m, off the deck ({lo:g} .. {hi:g} m)"
         )
+    y_all = np.broadcast_to(np.asarray(y, float), x.shape)
+    y_lo, y_hi = deck.y_range
+    if np.any((y_all < y_lo - 1e-9) | (y_all > y_hi + 1e-9)):
+        raise ValueError(
+            f"deck_flexibility: points at y {y_all.min():g} .. {y_all.max():g} m, off the deck's width "
+            f"({y_lo:g} .. {y_hi:g} m)"
+        )
     rows = deck.rows(x, y)
     cols = np.repeat(np.arange(len(x)), rows.nodes.shape[1])
     R = sp.csc_matrix(
@@ -142,6 +149,7 @@ def deck_flexibility(model, x, y) -> np.ndarray:
 def candidate_centres(span: float, length: float, step: float) -> np.ndarray:
     """[m] the centres of zones of ``length`` [m] that fit on the ``span`` [m], ``step`` [m] apart."""
     v.positive("candidate_centres", "length", length, "m")
+    v.positive("candidate_centres", "step", step, "m")
     if length >= span:
         raise ValueError(f"candidate_centres: length {length:g} m must be below the span {span:g} m")
     n = int(np.floor((span - length) / step + 1e-9)) + 1
@@ -183,6 +191,9 @@ def zone_changes(model, length: float, weaken=None, lines=None) -> ZoneChanges:
     of the girders)."""
     if lines is None:
         from .bridges import damaged_beam
+
+        if weaken is not None:
+            raise ValueError("zone_changes: a beam (lines=None) is weakened by bridges.damaged_beam; give no weaken")
 
         x, f0 = flexibility(model)
         weaken, solve = damaged_beam, lambda m: flexibility(m)[1]
