@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from bridge_ffrf import beam_bridge
+from bridge_ffrf.fe.damage import SUFFIX
 from scenarios.driveby.bridges import BEAM, beam_model, damaged_beam, user_model
 from scenarios.driveby.contact import road_accelerations, vehicle_response
 from scenarios.driveby.damage import damage_zone, spans
@@ -332,7 +333,8 @@ def test_damage_study_takes_the_paper_bridge_with_the_truck():
         "two_axle_car",
     )
     weak = weaken_girders(paper, 0.2, damage_zone(paper))
-    assert sum(s.startswith("girder_") for s in weak.beam_section) == 8 and weak.shell_section == paper.shell_section
+    weakened_sections = [s for s in weak.beam_section if s.endswith(SUFFIX)]
+    assert weakened_sections == ["girder" + SUFFIX] * 8 and weak.shell_section == paper.shell_section
 
 
 def test_one_locator_serves_every_road_along_the_same_paths(coarse):
