@@ -203,8 +203,10 @@ def _solve_modes(model: BridgeModel, system: SystemMatrices, n_modes: int, guyan
     return lam, phi_full
 
 
-def _deck_topology(model: BridgeModel) -> tuple[np.ndarray, np.ndarray]:
-    """The deck shells (a plate deck) or the deck's node line (a beam bridge)."""
+def deck_topology(model: BridgeModel) -> tuple[np.ndarray, np.ndarray]:
+    """The deck shells (a plate deck) or the deck's node line (a beam bridge): the
+    ``ModalBridge.deck_shells`` and ``deck_line`` of ``model``, which ``bridge_ffrf.deck.DeckInterpolator``
+    reads."""
     if len(model.shell_nodes):
         return np.array(model.shell_nodes), np.zeros(0, int)
     return np.zeros((0, 4), int), np.array(model.node_sets.get("deck", ()), int)
@@ -288,7 +290,7 @@ def reduce_bridge(
     names, r_modal, r_direct = _reaction_maps(model, system, phi_full)
     r_static = np.array([[static.get((nm, a), 0.0) for a in range(3)] for nm in names]).reshape(len(names), 3)
 
-    deck_shells, deck_line = _deck_topology(model)
+    deck_shells, deck_line = deck_topology(model)
     footings = _modal_footings(model, u_static)
 
     metadata = {

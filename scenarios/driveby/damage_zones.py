@@ -97,11 +97,9 @@ def deck_interpolator(model):
     its shells (a plate deck) or its ``"deck"`` node set (a beam line), as ``reduce_bridge`` gives
     them to the modal model."""
     from bridge_ffrf.deck import DeckInterpolator
+    from bridge_ffrf.reduction.reduction import deck_topology
 
-    if len(model.shell_nodes):
-        shells, line = np.asarray(model.shell_nodes), np.zeros(0, int)
-    else:
-        shells, line = np.zeros((0, 4), int), np.asarray(model.node_sets.get("deck", ()), int)
+    shells, line = deck_topology(model)
     deck = SimpleNamespace(node_xyz=model.node_xyz, deck_shells=shells, deck_line=line, deck_width=model.deck_width)
     return DeckInterpolator(deck)
 

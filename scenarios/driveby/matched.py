@@ -235,10 +235,10 @@ def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
     uncertainty = frequency_uncertainty(snr, duration, MATCHED_KAPPA) / np.sqrt(len(records))
     share = None
     if roads is not None and np.isfinite(f_id):
-        power = []
+        power, step = [], common_grid(records, fs, band)  # the stack's grid, once
         for r, (_, p, speed), scale in zip(roads, records, scales, strict=True):
             y, pd, fd = _decimated(r, p, fs, band)
-            _, e_r = matched_power(y, fd, pd, speed, shape, common_grid(records, fs, band))
+            _, e_r = matched_power(y, fd, pd, speed, shape, step)
             power.append(e_r * scale)
         # the road's amplitude over the record's at the peak, as the spectra's share (``methods``)
         share = float(np.sqrt(value_at(f, np.mean(power, axis=0), f_id) / value_at(f, stack, f_id)))
