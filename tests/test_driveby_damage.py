@@ -235,6 +235,24 @@ def test_docs_quote_the_committed_damage_study():
     assert set(silent) == {("beam40", "0.1")} and max(column("silent_share_mc [-]", bridge="beam40", loss="0.1")) == 0.1
     ca = np.abs(column("x_cawley_adams [m]", **beam) - 9.375) <= 25 / 8
     assert (int(ca.sum()), len(ca)) == (12, 16)
+    # "The drop by the matched survey"
+    assert np.round(100 * column("matched_drop [-]", **smooth), 2).tolist() == [1.10, 2.25, 4.59, 7.43]
+    bound = 100 * column("matched_coverage [-]", **smooth) * column("matched_uncertainty [-]", **smooth)
+    assert (round(bound.min(), 2), round(bound.max(), 2)) == (1.15, 1.64)
+    flags = {(r["bridge"], r["road"], r["loss"]) for r in rows if r["mode"] == "1" and r["matched_flag"] == "ok"}
+    assert flags == {("beam", "smooth", "0.3"), ("girder_30_30", "smooth", "0.2"), ("girder_30_30", "smooth", "0.3"),
+                     ("girder_30_30", "A", "0.3")}  # fmt: skip
+    a = {**beam, "road": "A"}
+    assert np.round(100 * column("matched_drop [-]", **a)[2:], 2).tolist() == [4.99, 7.88]
+    bound = 100 * column("matched_coverage [-]", **a) * column("matched_uncertainty [-]", **a)
+    assert np.round(bound[2:], 2).tolist() == [3.73, 2.54]
+    assert np.round(100 * column("matched_drop [-]", **girder, road="smooth")[2:], 2).tolist() == [2.60, 4.26]
+    assert column("matched_detected_mc [-]", **girder, road="smooth")[2:].tolist() == [0.6, 1.0]
+    assert round(100 * column("matched_drop [-]", **girder, road="A", loss="0.3")[0], 2) == 3.49
+    assert column("matched_detected_mc [-]", **girder, road="A", loss="0.3")[0] == 1.0
+    silent = [(r["bridge"], r["road"], r["loss"], r["matched_silent_mc [-]"]) for r in rows
+              if r["mode"] == "1" and float(r["matched_silent_mc [-]"]) > 0]  # fmt: skip
+    assert silent == [("beam40", "A", "0.3", "0.2")]  # one of 5 fresh draws; 1 of the 320
 
 
 @pytest.mark.slow  # sixteen surveys of eleven passes (about 20 s)

@@ -11,9 +11,10 @@ the deck is not weakened). Each state (sound, damaged) is surveyed over the same
 bridge's sensor vehicle (``SENSORS``: the 1.3 t car on the study's beams, where it locates 10 %
 losses; the 18 t two-axle truck elsewhere, whose deflection of the heavier decks the car's noise
 swamped) without other traffic (the damaged state's survey with the sensor noise of another
-day: ``DAMAGED_SURVEY``) twice: ``settings.passes`` passes about ``SPEED`` for the frequencies
-and ``PROFILE_PASSES`` passes about ``PROFILE_SPEED`` for the apparent profile, the passes'
-speeds ``study.speed_factors`` times the nominal one, the same in both states.
+day: ``DAMAGED_SURVEY``) three times: ``settings.passes`` passes about ``SPEED`` for the
+frequencies by the averaged spectrum, ``damage_survey.DROP_SURVEY`` (11 passes about 5 m/s) for
+the matched drop, and ``PROFILE_PASSES`` passes about ``PROFILE_SPEED`` for the apparent profile,
+the passes' speeds ``study.speed_factors`` times the nominal one, the same in both states.
 
 Frequencies: mode 1 and 2 by the residual's averaged spectrum (``runs``). The identified drop of
 mode n is (f_sound - f_damaged) / f_sound of the identified frequencies, against the true drop
@@ -25,6 +26,12 @@ drop is flagged ``"drop uncertain"`` where its 95 % bound ``COVERAGE`` u_drop is
 ``DROP_TOLERANCE`` of the drop it claims (or the drop is not positive). A drop counts as detected
 when both states' identifications are unflagged, the drop is not flagged and it exceeds twice
 the spread (max - min) of the sound state's passes relative to its frequency.
+
+The matched drop (columns ``matched_*``, mode 1): ``damage_drop.matched_drop`` of the two states'
+matched stacks (``matched``) on the sound bridge's shape, with a paired jackknife over the passes
+for the road-driven part that does not cancel; detected where unflagged. Its fresh draws
+(``MATCHED_DRAWS``): the share within ``DROP_TOLERANCE`` of the true drop, the share unflagged and
+within (``matched_detected_mc``), and the share unflagged but further off (``matched_silent_mc``).
 
 Fresh surveys: every state's two surveys again under ``DRAWS`` fresh draws of the sensor noise
 (the same simulated crossings; a Monte Carlo, JCGM 101:2008): the drop's standard deviation and
@@ -53,8 +60,10 @@ from bridge_ffrf import reduce_bridge
 from bridge_ffrf.fe.damage import weakened
 
 from .bridges import BEAMS, beam_model, damaged_beam, from_modal, user_model
+from .damage_drop import DROP_TOLERANCE, matched_drop
 from .damage_locate import BOOTSTRAP, POSITION_TOLERANCE, make_locator
 from .damage_profile import profile_curves
+from .damage_survey import DROP_SURVEY, matched_stacks, plan_runs, survey_records, survey_runs, survey_signals
 from .damage_zones import ZoneChanges, zone_changes
 from .identify import search_bands
 from .quality import COVERAGE
@@ -74,9 +83,12 @@ SPEED = 5.0  # [m/s] nominal (2 m/s, with and without traffic, came out worse: d
 #: docs/driveby.md).
 PROFILE_SPEED, PROFILE_PASSES = 10.0, 5
 SIGNAL, METHOD = "residual", "peak-average"
-#: The largest accepted 95 % bound of a drop, a share of the drop [-] (the issue's damage target:
-#: the drop within 25 % of the true drop).
-DROP_TOLERANCE = 0.25
+#: The sensor noise's seeds of the drop survey's fresh draws: ``FREQUENCY_SEED`` and its draw's,
+#: this far on (the three-pass survey's draws use the first passes' seeds).
+MATCHED_SEED = 500
+#: Fresh sensor-noise draws of the drop survey [-]: fewer than ``DRAWS``, for the cost (each draw is
+#: eleven passes' signals and stacks; the plans' trial on fresh roads, ``damage_plans``, adds more).
+MATCHED_DRAWS = 5
 #: Fresh sensor-noise draws of each survey [-]: the real scatter of the drop and of the location
 #: over repeated surveys (a Monte Carlo, JCGM 101:2008), beside the study's own survey.
 DRAWS = 10
@@ -93,7 +105,9 @@ DEFAULT_SENSOR = "two_axle_truck"
 DAMAGE_COLUMNS = (
     "bridge", "road", "loss", "sensor", "mode", "f_sound [Hz]", "f_damaged [Hz]", "drop_true [-]",
     "drop_identified [-]", "drop_uncertainty [-]", "spread [-]", "flag", "detected", "drop_sd_mc [-]",
-    "drop_within_mc [-]", "x_true [m]", "x_identified [m]", "x_low [m]", "x_high [m]", "x_error [m]", "x_flag",
+    "drop_within_mc [-]", "matched_drop [-]", "matched_uncertainty [-]", "matched_coverage [-]", "matched_flag",
+    "matched_detected", "matched_sd_mc [-]", "matched_within_mc [-]", "matched_detected_mc [-]",
+    "matched_silent_mc [-]", "x_true [m]", "x_identified [m]", "x_low [m]", "x_high [m]", "x_error [m]", "x_flag",
     "located", "loss_identified [-]", "loss_uncertainty [-]", "located_share_mc [-]", "silent_share_mc [-]",
     "x_error_p95_mc [m]", "loss_mean_mc [-]", "loss_sd_mc [-]", "x_cawley_adams [m]",
 )  # fmt: skip
@@ -197,37 +211,6 @@ def damaged(model, loss: float, zone):
     return damaged_beam(model, loss, zone) if len(model.shell_nodes) == 0 else weaken_girders(model, loss, zone)
 
 
-def _runs(bridge, road, speed: float, passes: int, settings, sensor: str) -> list:
-    """(scenario, result) of each pass of a survey of ``passes`` passes about ``speed`` [m/s] by
-    ``sensor``, noise-free."""
-    from .passes import crossing, run_pass
-
-    out = []
-    for factor in speed_factors(passes):
-        sc = crossing(bridge, sensor, speed * factor, road, None, settings.step_size)
-        out.append((sc, run_pass(sc)))
-    return out
-
-
-def _records(runs, psd: float, seeds) -> list:
-    """The sensor's record of each run with the noise of PSD ``psd`` [(m/s^2)^2/Hz] and its seed
-    (``None``: none), as ``study.group_passes`` measures it."""
-    from ..crossing.scenario import DEFAULT_APPROACH_TIME
-    from .sensors import SensorNoise, measure
-
-    return [measure(res, sc, "sensor", noise=None if seed is None else SensorNoise(psd, seed=seed),
-                    margin=DEFAULT_APPROACH_TIME) for (sc, res), seed in zip(runs, seeds, strict=True)]  # fmt: skip
-
-
-def _signals(records, runs, road, settings) -> list:
-    """The ``runs.PassSignals`` of each record of ``runs`` (as ``study.group_passes``)."""
-    from .passes import road_under_tyres
-    from .runs import pass_signals
-
-    pairs = zip(records, runs, strict=True)
-    return [pass_signals(r, road_under_tyres(road, r, sc), settings.f_max) for r, (sc, _) in pairs]
-
-
 def _frequency_draws(bridge, road, runs, settings, seed: int, draws: int) -> np.ndarray:
     """(``draws``, 2) [Hz]: modes 1 and 2 by the residual's averaged spectrum of the survey
     ``runs`` under fresh sensor noise (seeds from ``seed``) added to its noise-free records."""
@@ -237,34 +220,44 @@ def _frequency_draws(bridge, road, runs, settings, seed: int, draws: int) -> np.
     out = []
     for m in range(draws):
         seeds = [seed + 1000 * m + p for p in range(len(runs))]
-        records = _records(runs, settings.noise_psd, seeds)
-        signals = _signals(records, runs, road, settings)
+        records = survey_records(runs, settings.noise_psd, seeds)
+        signals = survey_signals(records, runs, road, settings)
         xs = [p.signals[SIGNAL][0][:, 0] for p in signals]
         out.append([i.frequency for i in identify_average(xs, signals[0].fs, bands, warn=False)])
     return np.array(out)
 
 
-def _state(model, road, settings, survey: int, n_modes: int, sensor: str) -> dict:
+def _state(model, road, settings, survey: int, n_modes: int, sensor: str, drop_road, reference=None) -> dict:
     """One state's survey: its frequency rows (``runs.group_rows``, the study's noise seeds), its
     true frequencies [Hz], its frequencies under fresh noise (``DRAWS``: ``_frequency_draws``),
-    and its profile survey's records, noise-free and with the study's noise."""
+    its profile survey's records, noise-free and with the study's noise, and its drop survey's
+    matched stacks (``DROP_SURVEY`` over ``drop_road``, on the ``reference`` bridge's shapes, the
+    sound one's; ``None``: its own) with the study's noise and under ``DRAWS`` fresh draws."""
     bridge = from_modal(model.name, reduce_bridge(model, n_modes=n_modes))
-    runs = _runs(bridge, road, SPEED, settings.passes, settings, sensor)
-    records = _records(runs, settings.noise_psd, [noise_seed(survey, SPEED, p) for p in range(len(runs))])
+    runs = survey_runs(bridge, road, SPEED, settings.passes, settings, sensor)
+    records = survey_records(runs, settings.noise_psd, [noise_seed(survey, SPEED, p) for p in range(len(runs))])
     # the residual's rows alone (the others are not used here; its rows do not depend on them)
     passes = [
-        dataclasses.replace(p, signals={SIGNAL: p.signals[SIGNAL]}) for p in _signals(records, runs, road, settings)
+        dataclasses.replace(p, signals={SIGNAL: p.signals[SIGNAL]})
+        for p in survey_signals(records, runs, road, settings)
     ]
     bands = search_bands(bridge.true_hz, settings.band_width)
     rows = group_rows(passes, bands, bridge.true_hz, settings.resolution, bridge.half_waves, settings.tolerance,
                       settings.outlier_level)  # fmt: skip
-    profile = _runs(bridge, road, PROFILE_SPEED, PROFILE_PASSES, settings, sensor)
+    profile = survey_runs(bridge, road, PROFILE_SPEED, PROFILE_PASSES, settings, sensor)
     seeds = [noise_seed(survey, PROFILE_SPEED, p) for p in range(PROFILE_PASSES)]
     seed = FREQUENCY_SEED + 100_000_000 * survey
-    return {"rows": rows, "true_hz": bridge.true_hz,
+    reference = bridge if reference is None else reference
+    drop_runs = plan_runs(bridge, drop_road, DROP_SURVEY, settings, sensor)
+    study_seeds = [noise_seed(survey, speed, p) for speed, n in DROP_SURVEY for p in range(n)]
+    return {"rows": rows, "true_hz": bridge.true_hz, "bridge": bridge, "bands": bands,
             "draws": _frequency_draws(bridge, road, runs, settings, seed, DRAWS),
-            "clean": _records(profile, 0.0, [None] * len(profile)),
-            "measured": _records(profile, settings.noise_psd, seeds)}  # fmt: skip
+            "clean": survey_records(profile, 0.0, [None] * len(profile)),
+            "measured": survey_records(profile, settings.noise_psd, seeds),
+            "matched": matched_stacks(reference, drop_runs, drop_road, settings, study_seeds),
+            "matched_draws": [matched_stacks(reference, drop_runs, drop_road, settings,
+                                             [seed + 1000 * m + MATCHED_SEED + p for p in range(len(drop_runs))])
+                              for m in range(MATCHED_DRAWS)]}  # fmt: skip
 
 
 def _pick(rows, mode):
@@ -273,8 +266,30 @@ def _pick(rows, mode):
     return avg, (max(singles) - min(singles)) / avg["f_identified [Hz]"]
 
 
+def _matched_columns(sound: dict, damaged: dict, mode: int, true: float) -> dict:
+    """The ``matched_*`` columns of ``mode``'s drop (``damage_drop.matched_drop``) of the study's
+    drop surveys and of their fresh draws, against the ``true`` drop [-]; NaN and ``"not
+    surveyed"`` but for mode 1 (``damage_survey.matched_stacks`` stacks mode 1 only)."""
+    if mode > len(sound["matched"]):
+        return {c: float("nan") for c in DAMAGE_COLUMNS if c.startswith("matched_")} | {
+            "matched_flag": "not surveyed", "matched_detected": False}  # fmt: skip
+    band = sound["bands"][mode - 1]
+    found = matched_drop(sound["matched"][mode - 1], damaged["matched"][mode - 1], band)
+    draws = [matched_drop(s[mode - 1], d[mode - 1], band)
+             for s, d in zip(sound["matched_draws"], damaged["matched_draws"], strict=True)]  # fmt: skip
+    drops = np.array([x.drop for x in draws])
+    within = np.abs(drops - true) <= DROP_TOLERANCE * true
+    trusted = np.array([x.flag == "ok" for x in draws])
+    return {"matched_drop [-]": found.drop, "matched_uncertainty [-]": found.uncertainty,
+            "matched_coverage [-]": found.coverage, "matched_flag": found.flag, "matched_detected": found.flag == "ok",
+            "matched_sd_mc [-]": float(np.std(drops, ddof=1)), "matched_within_mc [-]": float(np.mean(within)),
+            "matched_detected_mc [-]": float(np.mean(trusted & within)),
+            "matched_silent_mc [-]": float(np.mean(trusted & ~within))}  # fmt: skip
+
+
 def _drop_rows(sound: dict, damaged: dict) -> list[dict]:
-    """The two modes' frequency rows of one damaged state against the sound one (``_state``)."""
+    """The two modes' frequency rows of one damaged state against the sound one (``_state``): the
+    residual's averaged spectrum (``SIGNAL``, ``METHOD``) and the matched drop (``matched_*``)."""
     out = []
     sound_hz, damaged_hz = sound["true_hz"], damaged["true_hz"]
     for mode in (1, 2):
@@ -290,7 +305,8 @@ def _drop_rows(sound: dict, damaged: dict) -> list[dict]:
                     "f_damaged [Hz]": float(damaged_hz[mode - 1]), "drop_true [-]": true,
                     "drop_identified [-]": drop, "drop_uncertainty [-]": u, "spread [-]": spread, "flag": flag,
                     "detected": flag == "ok" and drop > 2 * spread, "drop_sd_mc [-]": float(np.std(draws, ddof=1)),
-                    "drop_within_mc [-]": float(np.mean(np.abs(draws - true) <= DROP_TOLERANCE * true))})  # fmt: skip
+                    "drop_within_mc [-]": float(np.mean(np.abs(draws - true) <= DROP_TOLERANCE * true)),
+                    **_matched_columns(sound, damaged, mode, true)})  # fmt: skip
     return out
 
 
@@ -354,10 +370,13 @@ def run_damage(settings, roads=ROADS, losses=LOSSES, progress=None, bridges=None
         known = None
         for road_name in roads:
             road = make_road(road_name, 0, probe, SPEED * min(speed_factors(settings.passes)))
-            sound = _state(model, road, settings, 0, n_modes, sensor)
+            # the same road (seed, class) long enough for the drop survey's slowest pass
+            drop_road = make_road(road_name, 0, probe, min(v * min(speed_factors(n)) for v, n in DROP_SURVEY))
+            sound = _state(model, road, settings, 0, n_modes, sensor, drop_road)
             known = _locator(known, model, zone, sound, settings, changes, lane_y)
             for loss in losses:
-                found = _state(damaged(model, loss, zone), road, settings, DAMAGED_SURVEY, n_modes, sensor)
+                weak = damaged(model, loss, zone)
+                found = _state(weak, road, settings, DAMAGED_SURVEY, n_modes, sensor, drop_road, sound["bridge"])
                 rows = _drop_rows(sound, found)
                 drops = [r["drop_identified [-]"] for r in rows]
                 where, curves = _location(model, zone, sound, found, drops, changes, lane_y, known[1])

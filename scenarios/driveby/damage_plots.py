@@ -1,6 +1,7 @@
 """Figures of the damage study: the apparent profile's change along the deck
 (``damage_profile.profile_curves``), measured and fitted, with the true zone and the zone found
-marked, a panel per road (columns) and loss (rows), one figure per bridge."""
+marked, a panel per road (columns) and loss (rows), one figure per bridge; and the mode-1 drops
+identified against true, a panel per bridge (``write_drop_figure``)."""
 
 from __future__ import annotations
 
@@ -55,4 +56,58 @@ def write_damage_figures(damage, out) -> list:
         write_figure_atomic(fig, path, dpi=100)
         plt.close(fig)
         written.append(path)
+    if any(r["mode"] == 1 for r in damage):
+        written.append(write_drop_figure(damage, out))
     return written
+
+
+def write_drop_figure(damage, out):
+    """``damage_drop.png`` in ``out``: each bridge's mode-1 drops, identified against true [%],
+    by the averaged spectrum and by the matched survey (``damage_drop``), a colour per road (the
+    roads drawn side by side about the true drop), filled where unflagged, with the issue's band
+    (the true drop +-25 %)."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from bridge_ffrf.files import write_figure_atomic
+    from postproc.plots import check_labelled
+
+    rows = [r for r in damage if r["mode"] == 1]
+    bridges = list(dict.fromkeys(r["bridge"] for r in rows))
+    roads = list(dict.fromkeys(r["road"] for r in rows))
+    colours = dict(zip(roads, ("tab:green", "tab:blue", "tab:orange", "tab:red", "tab:purple"), strict=False))
+    fig, axes = plt.subplots(1, len(bridges), figsize=(3.6 * len(bridges), 3.8), squeeze=False)
+    for ax, bridge in zip(axes[0], bridges, strict=True):
+        mine = [r for r in rows if r["bridge"] == bridge]
+        top = 100 * max(r["drop_true [-]"] for r in mine) * 1.3
+        t = np.linspace(0, top, 2)
+        ax.fill_between(t, 0.75 * t, 1.25 * t, color="0.85", label="true drop ± 25 %")
+        ax.plot(t, t, color="k", lw=0.8)
+        for r in mine:
+            # the roads side by side about the true drop (a share of the panel's width), the methods too
+            x = 100 * r["drop_true [-]"] + top * 0.012 * (roads.index(r["road"]) - (len(roads) - 1) / 2)
+            for column, flag, marker, dx in (("matched_drop [-]", "matched_flag", "o", 0.004),
+                                             ("drop_identified [-]", "flag", "s", -0.004)):  # fmt: skip
+                ok = r[flag] == "ok"
+                ax.plot(x + dx * top, 100 * r[column], marker, ms=5, color=colours[r["road"]],
+                        mfc=colours[r["road"]] if ok else "none")  # fmt: skip
+        found = [100 * r[c] for r in mine for c in ("matched_drop [-]", "drop_identified [-]")]
+        ax.set_xlim(0, top)
+        ax.set_ylim(1.1 * min(0.0, min(found)), 1.05 * max(top, max(found)))
+        ax.set_title(f"{bridge} ({mine[0]['sensor']})", fontsize=9)
+        ax.set_xlabel("true mode-1 drop [%]", fontsize=8)
+        ax.set_ylabel("identified drop [%]", fontsize=8)
+        ax.grid(True, alpha=0.3)
+    kinds = (("o", "0.3", "matched survey"), ("s", "0.3", "averaged spectrum"))
+    handles = [plt.Line2D([], [], ls="none", marker=m, color=c, label=label) for m, c, label in kinds]
+    handles.append(plt.Line2D([], [], ls="none", marker="o", color="0.3", mfc="none", label="flagged (hollow)"))
+    handles += [plt.Line2D([], [], ls="none", marker="o", color=c, label=f"road {r}") for r, c in colours.items()]
+    handles.append(plt.Rectangle((0, 0), 1, 1, color="0.85", label="true drop ± 25 %"))
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8)
+    fig.suptitle("Damage: the mode-1 frequency drop, identified against true (unflagged filled)")
+    fig.tight_layout(rect=(0, 0.08, 1, 0.95))
+    check_labelled(fig)
+    path = out / "damage_drop.png"
+    write_figure_atomic(fig, path, dpi=100)
+    plt.close(fig)
+    return path
