@@ -7,10 +7,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scenarios.driveby.matched import MATCHED_METHOD, identify_matched, matched_power, shape_terms
+from scenarios.driveby.matched import (
+    MATCHED_METHOD,
+    identify_matched,
+    matched_kappa,
+    matched_power,
+    matched_stack,
+    shape_terms,
+    stack_spread,
+)
 from scenarios.driveby.methods import METHODS, average_spectrum, identify_flagged
+from scenarios.driveby.outliers import snr_threshold
 from scenarios.driveby.quality import UntrustedIdentification
 from scenarios.driveby.study import speed_factors
+from scenarios.driveby.uncertainty import peak_uncertainty_factor
 
 FS = 100.0  # [Hz] the synthetic records' rate
 
@@ -132,6 +142,77 @@ def test_noise_alone_is_flagged_and_warned():
     with pytest.warns(UntrustedIdentification, match="identify_matched"):
         found = identify_matched(records, FS, (2.0, 3.15), shape)
     assert not found.trusted
+
+
+@pytest.mark.parametrize(("half_waves", "kappa"), [(1, 1.956), (2, 1.330), (3, 1.268)])
+def test_matched_kappa_is_the_mode_s_own(half_waves, kappa):
+    # the closed form of a sine of n half-waves as window and envelope, kappa_n = 1/2 sqrt(6 pi^2 n^2 /
+    # (pi^2 n^2 - 6)) (uncertainty.peak_uncertainty_factor), against the integral over matched_kappa's
+    # table; 1e-4: the shape's table (801 points) interpolated linearly, and the trapezoid rule
+    n = half_waves
+    closed = 0.5 * np.sqrt(6 * np.pi**2 * n**2 / (np.pi**2 * n**2 - 6))
+    assert closed == pytest.approx(kappa, abs=5e-4)
+    assert matched_kappa(sine_shape(25.0, n)) == pytest.approx(closed, rel=1e-4)
+    assert peak_uncertainty_factor(lambda t: np.sin(n * np.pi * t), window="matched") == pytest.approx(closed, rel=1e-6)
+
+
+@pytest.mark.parametrize(("f", "half_wave", "half_waves"), [(2.98, 30.0, 2), (2.52, 25.0, 1)])
+def test_the_matched_uncertainty_matches_a_monte_carlo_per_mode(f, half_wave, half_waves):
+    # one slow pass (5 m/s: the v phi' and v^2 phi'' parts that kappa leaves out are 3 % and 0.1 % of
+    # the record) in white noise at 3 times its RMS, 150 noise seeds: the standard deviation of
+    # identify_matched's own frequency against the median of its stated uncertainty; 15 %: the
+    # sampling error of a standard deviation from 150 draws is 6 %, and each record's
+    # peak-to-median ratio is a noisy estimate. One half-wave's kappa for the two half-waves would
+    # state 1.47 times too much
+    shape, band = sine_shape(half_wave, half_waves), (f / 1.25, f * 1.25)
+    found, stated = [], []
+    for seed in range(150):
+        x, position = moving_record(f, 5.0, shape, noise=3.0, seed=seed, phase=0.3 + seed)
+        ident = identify_matched([(x, position, 5.0)], FS, band, shape, warn=False)
+        found.append(ident.frequency)
+        stated.append(ident.uncertainty)
+    assert np.std(found) == pytest.approx(np.median(stated), rel=0.15)
+
+
+def test_the_stack_s_snr_test_is_the_averaged_one():
+    # 11 passes of a weak mode (noise at 6 times the RMS): most passes alone fall below one
+    # periodogram's threshold, and so does the stack's ratio; but the stack is an average of 11
+    # chi-square-2 draws per frequency (outliers.averaged_probability), its noise maxima far lower,
+    # and it is trusted, and right within 4 of its standard uncertainties
+    f, shape = 2.52, sine_shape(25.0, 1)
+    band = (f / 1.25, f * 1.25)
+    records = survey(f, 5.0, shape, noise=6.0)
+    alone = [identify_matched([r], FS, band, shape, warn=False) for r in records]
+    assert sum("snr" in a.flags for a in alone) >= 6
+    stack = identify_matched(records, FS, band, shape, warn=False)
+    duration = min(len(x) for x, _, _ in records) / FS
+    assert stack.snr < snr_threshold((band[1] - band[0]) * duration)  # one periodogram's test would flag it
+    assert stack.trusted, stack.flag
+    assert abs(stack.frequency - f) < 4 * stack.uncertainty
+
+
+def test_spread_flags_passes_that_disagree_and_not_those_that_agree():
+    # a slow survey (2 m/s: one resolution 1 / T is 3 % of f) of passes that see the same mode in
+    # their own noise, against passes whose peak is not the bridge's: one that wanders with the
+    # speed over +-10 % of f, and two groups of passes that see lines 10 % apart; the stack of the
+    # first is wrong (by 9.5 %) with no flag but spread, the second's is right by chance
+    f, shape = 2.52, sine_shape(25.0, 1)
+    band = (f / 1.25, f * 1.25)
+    agree = survey(f, 2.0, shape, noise=0.5)
+    found = identify_matched(agree, FS, band, shape, warn=False)
+    assert "spread" not in found.flags and found.trusted, found.flag
+    wander = [(*moving_record(f * (1 + 0.2 * (c - 1)), 2.0 * c, shape, noise=0.5, seed=k), 2.0 * c)
+              for k, c in enumerate(speed_factors(11))]  # fmt: skip
+    two = [(*moving_record(f * (1 + 0.1 * (k % 2)), 2.0 * c, shape, noise=0.5, seed=k), 2.0 * c)
+           for k, c in enumerate(speed_factors(11))]  # fmt: skip
+    wrong = identify_matched(wander, FS, band, shape, warn=False)
+    assert wrong.flags == ("spread",) and abs(wrong.frequency / f - 1) > 0.05
+    assert "spread" in identify_matched(two, FS, band, shape, warn=False).flags
+    # the bootstrap's standard error [share of f]: the agreeing passes' within 0.1 %, the others'
+    # above 2.3 %, where Student's t_0.975 with 10 degrees of freedom (2.23) times it passes 5 %
+    for records, low, high in ((agree, 0.0, 0.001), (wander, 0.023, 1.0), (two, 0.023, 1.0)):
+        fr, _, each, _ = matched_stack(records, FS, band, shape)
+        assert low * f < stack_spread(fr, each, band) < high * f
 
 
 def test_matched_is_a_registered_method_that_stacks_passes():

@@ -46,12 +46,29 @@ phase scatters each pass's peak, which the stack averages and the ``spread`` fla
 the forced response at the forcing's frequencies.
 
 Flags (``quality``): ``edge``, ``snr`` (for white noise E is chi-square with two degrees of
-freedom, as a periodogram bin, so the stack's outlier test is the averaged spectrum's, with the
-passes' effective number), ``vehicle``, ``road`` (the road-only part through the same
-estimator), ``spread`` (the passes' own matched peaks, Student's t, ``quality.average_spread``),
-``blind`` (``runs``), ``imprecise``. ``split`` does not apply: the split is the model, so its
-bias is taken as 0; the uncertainty is the averaged spectrum's over the shortest pass, with the
-demodulated record's factor (``MATCHED_KAPPA``).
+freedom, as a periodogram bin, so the stack, a mean of N such draws per frequency, is
+chi-square with 2 N degrees of freedom over 2 N, and its outlier test is the averaged
+spectrum's with the passes' effective number, ``outliers.averaged_probability``), ``vehicle``,
+``road`` (the road-only part through the same estimator), ``spread``, ``blind`` (``runs``),
+``imprecise``. ``split`` does not apply: the split is the model, so its bias is taken as 0; the
+uncertainty is the averaged spectrum's over the shortest pass, with the demodulated record's
+factor for the mode's own shape (``matched_kappa``): the noise's part only, a floor.
+
+``spread``: the flag must bound what the passes' disagreement does to the stack's answer, not to
+a pass's. The stack's frequency is not the mean of the passes' own peaks (a pass whose peak the
+noise moved, or whose road drive set it elsewhere, still adds its E_k at the stack's f), so its
+scatter is that of the stack's own peak over the passes, the bootstrap's (``stack_spread``:
+the passes resampled, the stack re-picked; Efron 1979), which sees a rival peak that some
+passes favour as well as the wander about one peak. Flagged when Student's t_0.975 with N - 1
+degrees of freedom times that standard error exceeds ``tolerance`` of f (the survey's rule,
+``quality.average_spread``, on the stack's own standard error). Chosen on fresh roads
+(roughness samples 1-3, ``benchmarks/driveby_spread.py``, docs/driveby.md): there the
+bootstrap's 95 % interval covered 96 % of the right answers' errors, where the jackknife's
+(Efron & Stein 1981) covered 77 % and the sandwich's (its linearisation) 62 %, and it let no
+answer in a band without a bridge mode through unflagged. Cochran's Q (Cochran 1954) of the
+passes' own peaks against their own noise bounds rejects every right answer: the road-driven
+forcing moves each pass's peak far beyond its noise, so heterogeneity is the rule, not the sign
+of a wrong peak.
 """
 
 from __future__ import annotations
@@ -59,6 +76,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal as sps
 from scipy.interpolate import CubicSpline
+from scipy.stats import t as student
 
 from bridge_ffrf import validation as v
 
@@ -67,7 +85,6 @@ from .outliers import DEFAULT_OUTLIER_LEVEL, effective_passes
 from .quality import (
     DEFAULT_TOLERANCE,
     Identification,
-    average_spread,
     context_flags,
     peak_flags,
     value_at,
@@ -77,12 +94,27 @@ from .uncertainty import frequency_uncertainty, peak_uncertainty_factor
 
 #: The method's name in the study's ``method`` column.
 MATCHED_METHOD = "matched"
+#: Draws of the passes' bootstrap (``stack_spread``) [-] (ours: the standard error of a bootstrap
+#: standard error from B draws is about 1 / sqrt(2 B) of it, 3.5 % at 400; Efron & Tibshirani
+#: 1993, ch. 6.4, find 25-200 enough).
+BOOTSTRAP_DRAWS = 400
+#: The bootstrap's seed [-] (fixed: the same passes give the same flag).
+BOOTSTRAP_SEED = 0
 #: The decimated record's rate, this many times the band's top edge [-] (ours: 8 keeps the mode's
 #: band far below the Nyquist frequency and the basis well sampled; the cost is the projection's).
 MATCHED_RATE = 8.0
-#: kappa of ``uncertainty`` for the demodulated record: the window phi and the envelope phi, one
-#: half-wave (sin(pi t) each; the estimator weighs the record by the shape it expects).
-MATCHED_KAPPA = peak_uncertainty_factor(lambda t: np.sin(np.pi * t), window="sine")
+
+
+def matched_kappa(shape) -> float:
+    """kappa [-] of ``uncertainty`` for the mode's demodulated record: the window and the envelope
+    are both the mode's ``shape`` along the path ((x [m], phi [-]); the estimator weighs the record
+    by the shape it expects, ``uncertainty.peak_uncertainty_factor``'s ``"matched"``), with t the
+    position over the path's length (a constant speed). Per mode: 1.96 for one half-wave of a
+    sine, 1.33 for two (a mode whose shape changes sign is seen at full amplitude for more of the
+    crossing, so its frequency is fixed better). It counts the shape's phi q'' part of the record
+    only; the v^2 phi'' q and 2 v phi' q' parts are smaller by (v / (2 L_k f))^2 and v / (2 L_k f)."""
+    x, phi = (np.asarray(a, float) for a in shape)
+    return peak_uncertainty_factor(lambda t: np.interp(x[0] + t * (x[-1] - x[0]), x, phi), window="matched")
 
 
 def shape_terms(shape, position) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -195,6 +227,25 @@ def matched_stack(records, fs: float, band, shape, grid: float = DEFAULT_GRID):
     return f, each.mean(axis=0), each, scales
 
 
+def stack_spread(frequency, each, band, draws: int = BOOTSTRAP_DRAWS, seed: int = BOOTSTRAP_SEED) -> float:
+    """[Hz] the bootstrap standard error of the stack's peak (``spread``): the passes' scaled
+    spectra ``each`` (passes x ``frequency`` [Hz], ``matched_stack``) drawn ``draws`` times with
+    replacement, each draw's stack averaged and its peak in ``band`` [Hz] picked as
+    ``identify_matched`` does, and the draws' standard deviation (Efron 1979, "Bootstrap
+    methods: another look at the jackknife", Ann. Statist. 7(1), 1-26; Efron & Tibshirani 1993,
+    "An Introduction to the Bootstrap", Chapman & Hall, ch. 6). NaN for fewer than two passes."""
+    each = np.asarray(each, float)
+    if len(each) < 2:
+        return float("nan")
+    f = np.asarray(frequency, float)
+    inside = np.nonzero((f >= band[0]) & (f <= band[1]))[0]
+    near = slice(max(inside[0] - 1, 0), inside[-1] + 2)  # the band and a neighbour each side (the parabola)
+    rng = np.random.default_rng(seed)
+    picks = [pick_peak(f[near], np.sqrt(each[rng.integers(0, len(each), len(each)), near].mean(axis=0)), band)
+             for _ in range(draws)]  # fmt: skip
+    return float(np.std(picks, ddof=1))
+
+
 def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
                      tolerance: float = DEFAULT_TOLERANCE, outlier_level: float = DEFAULT_OUTLIER_LEVEL,
                      warn: bool = True) -> Identification:  # fmt: skip
@@ -232,7 +283,7 @@ def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
     rf = 1.0 / duration
     levels = [np.median(e[inside]) for e in each]
     snr, flags = peak_flags(f, np.sqrt(stack), band, f_id, edge, rf, outlier_level, effective_passes(levels))
-    uncertainty = frequency_uncertainty(snr, duration, MATCHED_KAPPA) / np.sqrt(len(records))
+    uncertainty = frequency_uncertainty(snr, duration, matched_kappa(shape)) / np.sqrt(len(records))
     share = None
     if roads is not None and np.isfinite(f_id):
         power, step = [], common_grid(records, fs, band)  # the stack's grid, once
@@ -244,8 +295,7 @@ def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
         share = float(np.sqrt(value_at(f, np.mean(power, axis=0), f_id) / value_at(f, stack, f_id)))
     ident = Identification(f_id, snr, flags, uncertainty)
     ident = context_flags(ident, rf, vehicle_hz, share, 0.0, tolerance)
-    singles = [pick_peak(f, np.sqrt(e), band) for e in each]
-    if average_spread(singles, f_id, 0.0, tolerance):
+    if len(records) >= 2 and student.ppf(0.975, len(records) - 1) * stack_spread(f, each, band) > tolerance * f_id:
         ident = ident.with_flags("spread")
     if warn:
         warn_untrusted([ident], "identify_matched")

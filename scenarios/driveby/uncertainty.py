@@ -41,14 +41,22 @@ from bridge_ffrf import validation as v
 
 def peak_uncertainty_factor(envelope=None, window: str = "hann", points: int = 4001) -> float:
     """kappa [-] of the module docstring: the peak estimator's standard deviation in units of
-    1 / (pi s T), for a ``window`` (``"hann"``, ``"sine"``: sin(pi t), the matched survey's
-    demodulation by a half-wave, ``matched``, or ``"boxcar"``) and an amplitude ``envelope``
-    (a function of t in [0, 1]; None: constant)."""
-    v.choice("peak_uncertainty_factor", "window", window, ("hann", "sine", "boxcar"))
+    1 / (pi s T), for a ``window`` (``"hann"``, ``"sine"``: sin(pi t), ``"boxcar"``, or
+    ``"matched"``: the envelope itself, the window of an estimator that weighs the record by the
+    shape it expects, ``matched``) and an amplitude ``envelope`` (a function of t in [0, 1];
+    None: constant).
+
+    With ``"matched"`` (w = a) kappa is 1/2 sqrt(int a^2 / (2 int a^2 u^2)): the Cramer-Rao bound
+    of a tone of envelope a (Rife & Boorstyn 1974, with a known amplitude modulation); for n
+    half-waves of a sine, a = sin(n pi t), int a^2 u^2 = 1/24 - 1/(4 pi^2 n^2), so
+    kappa_n = 1/2 sqrt(6 pi^2 n^2 / (pi^2 n^2 - 6)): 1.96 for one half-wave, 1.33 for two, and
+    sqrt(3/2) = 1.22 (the constant amplitude) as n grows."""
+    v.choice("peak_uncertainty_factor", "window", window, ("hann", "sine", "boxcar", "matched"))
     t = np.linspace(0.0, 1.0, points)
     u = t - 0.5
-    w = {"hann": np.sin(np.pi * t) ** 2, "sine": np.sin(np.pi * t), "boxcar": np.ones_like(t)}[window]
     a = np.ones_like(t) if envelope is None else np.asarray(envelope(t), float)
+    w = a if window == "matched" else {"hann": np.sin(np.pi * t) ** 2, "sine": np.sin(np.pi * t),
+                                       "boxcar": np.ones_like(t)}[window]  # fmt: skip
 
     def integral(y):
         return float(np.trapezoid(y, t))
