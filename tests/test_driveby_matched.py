@@ -34,7 +34,7 @@ class SineShape(tuple):
     def exact(self, position):
         """phi, phi' [1/m], phi'' [1/m^2] of sin(k x), in closed form."""
         s, c = np.sin(self.k * position), np.cos(self.k * position)
-        return s, self.k * c, -self.k**2 * s
+        return s, self.k * c, -(self.k**2) * s
 
 
 def sine_shape(half_wave: float, half_waves: int) -> SineShape:
@@ -88,7 +88,6 @@ def test_the_fourier_form_is_the_least_squares_projection():
         coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
         # round-off of sums over some 500 samples: 1e-9 relative
         assert e[k] == pytest.approx(float(x @ basis @ coef), rel=1e-9)
-
 
 
 @pytest.mark.parametrize(("half_wave", "half_waves"), [(30.0, 2), (25.0, 1)])
@@ -187,6 +186,8 @@ def test_the_stack_s_snr_test_is_the_averaged_one():
     stack = identify_matched(records, FS, band, shape, warn=False)
     duration = min(len(x) for x, _, _ in records) / FS
     assert stack.snr < snr_threshold((band[1] - band[0]) * duration)  # one periodogram's test would flag it
+    # the docs' numbers (The matched survey, "Its flags"): 4 bins, 11 passes against one periodogram
+    assert (round(snr_threshold(4, 0.01, 11), 2), round(snr_threshold(4, 0.01), 2)) == (2.16, 5.90)
     assert stack.trusted, stack.flag
     assert abs(stack.frequency - f) < 4 * stack.uncertainty
 
@@ -308,7 +309,7 @@ def test_docs_numbers_of_the_matched_survey():
     root = Path(__file__).resolve().parents[1]
     rows = [r for r in read_csv(root / "docs" / "driveby" / "driveby.csv") if r["method"] == MATCHED_METHOD]
     trusted = [r for r in rows if r["flag"] == "ok"]
-    assert (len(rows), len(trusted)) == (200, 118)
+    assert (len(rows), len(trusted)) == (200, 132)
     assert max(abs(r["error [-]"]) for r in trusted) <= 0.05  # none of them more than 5 % off
     assert max(abs(r["error [-]"]) for r in trusted if r["mode"] == 1) < 0.018  # mode 1 within 1.8 %
     smooth = [r for r in trusted if r["mode"] == 1 and r["road"] == "smooth" and r["speed [m/s]"] <= 5]
@@ -318,10 +319,55 @@ def test_docs_numbers_of_the_matched_survey():
     fresh = [r for r in read_rows(root / "docs" / "driveby-floor" / "reach.csv", REACH_FLOATS)
              if r["method"] == MATCHED_METHOD]  # fmt: skip
     ok = [r for r in fresh if r["flag"] == "ok"]
-    assert (len(fresh), len(ok)) == (90, 70)
+    assert (len(fresh), len(ok)) == (90, 77)
     assert max(abs(r["error [-]"]) for r in fresh) < 0.028 + 5e-4  # 2.8 % worst, the flags set aside
     at_10 = collections.Counter(r["flag"] for r in fresh if r["speed [m/s]"] == 10.0)
-    assert at_10 == {"ok": 14, "spread": 11, "snr+spread": 4, "snr": 1}
+    assert at_10 == {"ok": 20, "spread": 5, "snr+spread": 3, "snr": 2}
+    assert max(abs(r["error [-]"]) for r in trusted) == pytest.approx(0.028, abs=5e-4)  # the largest 2.8 %, mode 2
+
+
+def _spread_benchmark():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "driveby_spread.py"
+    spec = importlib.util.spec_from_file_location("driveby_spread", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_docs_quote_the_spread_choice():
+    # docs/driveby-spread/spread.md is what benchmarks/driveby_spread.py writes from its spread.csv,
+    # and docs/driveby.md quotes its table; the bootstrap's coverage and the wrong answers it lets
+    # through, counted again here from the CSV
+    from pathlib import Path
+
+    from scipy.stats import t as student
+
+    from scenarios.driveby.reach import read_rows
+
+    root = Path(__file__).resolve().parents[1]
+    bench = _spread_benchmark()
+    floats = tuple(c for c in bench.COLUMNS if c.endswith("]"))
+    rows = read_rows(root / "docs" / "driveby-spread" / "spread.csv", floats)
+    lines = bench.summary_lines(rows)
+    generated = (root / "docs" / "driveby-spread" / "spread.md").read_text()
+    doc = (root / "docs" / "driveby.md").read_text()
+    quoted = doc[doc.index("<!-- spread-choice -->") : doc.index("<!-- end spread-choice -->")]
+    for line in lines:
+        assert line in generated and line in quoted, line
+    t = student.ppf(0.975, 10)
+    right = [r for r in rows if r["kind"] == "right"]
+    assert len(right) == 180 and sum(r["kind"] == "wrong" for r in rows) == 126
+    covered = np.mean([abs(r["error [-]"]) <= t * r["se_bootstrap [-]"] for r in right])
+    assert round(covered, 2) == 0.96
+    wrong = [r for r in rows if r["kind"] == "wrong" and r["other_flags"] == "ok"]
+    assert [r for r in wrong if t * r["se_bootstrap [-]"] <= 0.05] == []
+    # the two the passes' own peaks' test lets through: the truck's at 2 m/s on the paper bridge
+    through = [r for r in wrong if t * r["se_own_peaks [-]"] <= 0.05]
+    assert {(r["bridge"], r["sensor"], r["speed [m/s]"]) for r in through} == {("paper", "two_axle_truck", 2.0)}
+    assert sorted(round(100 * r["error [-]"]) for r in through) == [-32, -26]
 
 
 def test_matched_refuses_records_off_the_shape_and_bad_bands():
@@ -338,3 +384,41 @@ def test_matched_refuses_records_off_the_shape_and_bad_bands():
         identify_matched(records, FS, (3.0, 2.0), shape, warn=False)
     with pytest.raises(ValueError, match="band"):
         identify_matched(records, FS, (2.5, 2.5001), shape, warn=False)
+
+
+@pytest.mark.slow  # a survey of 11 crossings of beam40 (3 s) and 300 noise-only stacks (6 s)
+def test_docs_numbers_of_beam40_s_snr_at_10_m_s():
+    # docs/driveby.md, The matched survey, "What it gives": the study's class A survey of beam40
+    # at 10 m/s (roughness sample 0, its road as the study makes it) and pure noise through the
+    # same stack and geometry
+    import warnings
+
+    from scenarios.driveby.identify import search_bands
+    from scenarios.driveby.outliers import effective_passes
+    from scenarios.driveby.study import DriveBySettings, survey_passes, survey_road
+
+    settings = DriveBySettings(bridges=("beam40",))
+    (bridge,) = settings.study_bridges()
+    band, shape = search_bands(bridge.true_hz, settings.band_width)[0], bridge.path_shapes[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        passes = survey_passes(bridge, survey_road("A", 0, bridge, min(settings.speeds)), 0, 10.0, False,
+                               "two_axle_car", settings)  # fmt: skip
+    records = [(p.signals["residual"][0][:, 0], p.residual_x, p.speed) for p in passes]
+    found = identify_matched(records, passes[0].fs, band, shape, warn=False)
+    assert found.flags == ("snr",) and round(100 * (found.frequency / bridge.true_hz[0] - 1), 2) == 0.50
+    f, _, each, _ = matched_stack(records, passes[0].fs, band, shape)
+    inside = (f >= band[0]) & (f <= band[1])
+    passes_ = effective_passes([np.median(e[inside]) for e in each])
+    bins = (band[1] - band[0]) * min(len(x) for x, _, _ in records) / passes[0].fs
+    assert (round(found.snr, 2), round(passes_, 1), round(bins, 1)) == (1.95, 10.4, 2.4)
+    assert round(snr_threshold(bins, settings.outlier_level, passes_), 2) == 2.16
+    rng = np.random.default_rng(11)
+    noise = []
+    for _ in range(300):
+        stack = []
+        for c in speed_factors(11):
+            t = np.arange(int(shape[0][-1] / (10.0 * c) * passes[0].fs)) / passes[0].fs
+            stack.append((rng.standard_normal(len(t)), 10.0 * c * t, 10.0 * c))
+        noise.append(identify_matched(stack, passes[0].fs, band, shape, warn=False).snr)
+    assert round(float(np.percentile(noise, 99)), 2) == 1.45

@@ -66,9 +66,9 @@ degrees of freedom times that standard error exceeds ``tolerance`` of f (the sur
 bootstrap's 95 % interval covered 96 % of the right answers' errors, where the jackknife's
 (Efron & Stein 1981) covered 77 % and the sandwich's (its linearisation) 62 %, and it let no
 answer in a band without a bridge mode through unflagged. Cochran's Q (Cochran 1954) of the
-passes' own peaks against their own noise bounds rejects every right answer: the road-driven
-forcing moves each pass's peak far beyond its noise, so heterogeneity is the rule, not the sign
-of a wrong peak.
+passes' own peaks against their own noise bounds rejected 138 of the 180 right answers: the
+road-driven forcing moves each pass's peak far beyond its noise, so heterogeneity is the rule,
+not the sign of a wrong peak.
 """
 
 from __future__ import annotations
