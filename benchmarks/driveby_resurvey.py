@@ -1,9 +1,10 @@
 """Regenerate the surveys' rows of the committed drive-by results without rerunning the study.
 
-Run: ``python benchmarks/driveby_resurvey.py`` (some 10 minutes on one core, against some 25 for
-``vbi driveby`` and ``vbi driveby --floor``). When only the surveys' identification changed (the
-matched stack's flags, ``scenarios.driveby.matched``), the rest of the study is what it was: this
-runs the surveys exactly as the study does and puts their rows in place of the old ones:
+Run: ``python benchmarks/driveby_resurvey.py`` (262 s of CPU, 9 min 16 s of wall time, the load
+4.5 at its start, against 10 min 2 s each for ``vbi driveby`` and ``vbi driveby --floor`` at a load of
+4). When only the surveys' identification changed (the matched stack's flags,
+``scenarios.driveby.matched``), the rest of the study is what it was: this runs the surveys
+exactly as the study does and puts their rows in place of the old ones:
 
 - ``docs/driveby``: every survey of the study (``study._surveys``: roughness sample 0, every
   bridge, road, nominal speed and survey sensor) replaces the rows of methods ``survey`` and

@@ -1,10 +1,11 @@
 """Choose the matched stack's ``spread`` test on fresh roads: ``docs/driveby-spread/``.
 
-Run: ``python benchmarks/driveby_spread.py`` (some 5 minutes on one core: the study's surveys of
-``scenarios.driveby.reach.REACH_SAMPLES``, roads the study does not use, as ``vbi driveby
---floor`` runs them). Every survey of the rough-road target (classes A and B, nominal speeds up to
-10 m/s, no other traffic, every bridge and survey sensor of the default study with the user's
-girder file) is stacked (``matched.matched_stack``) in three kinds of band:
+Run: ``python benchmarks/driveby_spread.py`` (197 s of CPU, 7 min 44 s of wall time, the load
+4.3-4.5 in its first minutes: the study's surveys of ``scenarios.driveby.reach.REACH_SAMPLES``, roads the study
+does not use, as ``vbi driveby --floor`` runs them). Every survey of the rough-road target
+(classes A and B, nominal speeds up to 10 m/s, no other traffic, every bridge and survey sensor
+of the default study with the user's girder file) is stacked (``matched.matched_stack``) in two
+kinds of band:
 
 - ``right``: each mode's own search band; the answer's error against the true frequency says
   whether a standard error of the stack's peak covers it;
