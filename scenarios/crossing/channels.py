@@ -21,6 +21,7 @@ Channel names, units and signs (the same for every engine):
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import platform
 from collections.abc import Mapping
@@ -109,19 +110,22 @@ def make_result(prepared: Prepared, states: States, record: RunRecord) -> Result
     wanted = (lambda names: True) if chosen is None else (lambda names: not chosen.isdisjoint(names))
     channels, units = {}, {}
     _add_points(prepared, states, wanted, channels, units)
+    keep = (lambda name: True) if chosen is None else chosen.__contains__  # a channel not chosen: not made
     for stem in expected:  # vehicle DOFs: upward / right-handed positive
         unit = "m" if stem.endswith(".z") else "rad"
         disp, acc = states.bodies[stem]
-        channels[f"{stem}.displacement"], units[f"{stem}.displacement"] = disp, unit
-        channels[f"{stem}.acceleration"], units[f"{stem}.acceleration"] = acc, f"{unit}/s^2"
+        for name, x, u in ((f"{stem}.displacement", disp, unit), (f"{stem}.acceleration", acc, f"{unit}/s^2")):
+            if keep(name):
+                channels[name], units[name] = x, u
     loads = states.loads
     if loads is None:
         loads = tables.loads_history(q, dq, states.y, states.dy, scenario.tyre_lift_off)
     contact = (loads > 0.0) if scenario.tyre_lift_off else np.ones_like(loads, dtype=bool)
     for j, wname in enumerate(tables.wheels.names):
-        channels[f"{wname}.load"] = loads[:, j]
-        channels[f"{wname}.contact"] = contact[:, j].astype(float)
-        units[f"{wname}.load"], units[f"{wname}.contact"] = "N", "-"
+        if keep(f"{wname}.load"):
+            channels[f"{wname}.load"], units[f"{wname}.load"] = loads[:, j], "N"
+        if keep(f"{wname}.contact"):
+            channels[f"{wname}.contact"], units[f"{wname}.contact"] = contact[:, j].astype(float), "-"
     _warn_lift_off(tables.wheels.names, states.time, contact)
     if wanted(reaction_units(scenario)):
         _add_reactions(modal, tables, (q, dq, ddq), loads, channels, units)
@@ -273,7 +277,7 @@ def describe_pass(p, scenario) -> dict:
     out = {
         "name": p.name,
         "vehicle": type(p.vehicle).__name__,
-        "parameters": dataclasses.asdict(p.vehicle),
+        "parameters": vehicle_parameters(p.vehicle),
         "speed": p.speed.describe(),
         "lateral_position": p.lateral_position,
         "start_position": scenario.start_position(p),
@@ -283,3 +287,30 @@ def describe_pass(p, scenario) -> dict:
         out["lane"] = p.lane
         out["y"] = scenario.lateral_position(p)
     return out
+
+
+def vehicle_parameters(vehicle) -> dict:
+    """``dataclasses.asdict(vehicle)``: of a frozen vehicle made once (kept in its ``__dict__``, which
+    its fields, equality and hash do not see; a traffic stream describes each vehicle in every
+    window it drives in) and handed out as a fresh copy, so no caller can change the kept one."""
+    kept = getattr(vehicle, "__dict__", None)
+    if kept is None or not vehicle.__dataclass_params__.frozen:
+        return dataclasses.asdict(vehicle)
+    if "_parameters" not in kept:
+        kept["_parameters"] = dataclasses.asdict(vehicle)
+    return _plain_copy(kept["_parameters"])
+
+
+def _plain_copy(x):
+    """A copy of what ``asdict`` makes: dicts, lists and tuples copied, numbers, strings and None as
+    they are (immutable), anything else deep-copied (as ``asdict`` copies it)."""
+    if isinstance(x, (bool, int, float, str, type(None))):
+        return x
+    if isinstance(x, dict):
+        return {k: _plain_copy(y) for k, y in x.items()}
+    if isinstance(x, list):
+        return [_plain_copy(y) for y in x]
+    if isinstance(x, tuple):
+        items = (_plain_copy(y) for y in x)
+        return type(x)(*items) if hasattr(x, "_fields") else type(x)(items)
+    return copy.deepcopy(x)

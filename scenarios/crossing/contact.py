@@ -119,8 +119,11 @@ class ContactTables:
 
     def shared(self, key, make, *anchors):
         """``make()``, or the value a run before made for the key ``key()`` gives (``Reuse``;
-        ``anchors``: the objects whose ids the key holds)."""
-        return make() if self._reuse is None else self._reuse.get(key(), make, anchors)
+        ``anchors``: the objects whose ids the key holds). Every key here is of the wheels'
+        positions at every step (``Reuse.keeps("geometry")``)."""
+        if self._reuse is None or not self._reuse.keeps("geometry"):
+            return make()
+        return self._reuse.get(key(), make, anchors)
 
     def at(self, t: float):
         """(phi, dphi, r, dr, v, mu, phix) at time t: the table row if t is on the grid, else

@@ -136,13 +136,13 @@ def prepare(
     wheels = build_wheels(scenario, deck, layout, vehicles)
     check_road(scenario.road, wheels, n_steps * h)
     tables = ContactTables(scenario.bridge, scenario.road, wheels, h, n_steps, deck, modal_rows, reuse, kernels)
-    initial = initial_vehicle(scenario, tables, vehicles)
+    handed = {} if scenario.initial_state is None else _handed_on(scenario, vehicles)
+    initial = initial_vehicle(scenario, tables, vehicles, skip={k.split(".", 1)[0] for k in handed})
     coordinates = tuple(
         f"{p.name}.{b}.{d}" for p, model in zip(scenario.passes, vehicles, strict=True) for b, d in model.coordinates
     )
     rates = dict.fromkeys(coordinates, 0.0)
-    if scenario.initial_state is not None:
-        handed = _handed_on(scenario, vehicles)
+    if handed:
         initial.update({k: x for k, (x, _) in handed.items()})
         rates.update({k: r for k, (_, r) in handed.items()})
     return Prepared(scenario, deck, wheels, tables, h, n_steps, initial, vehicles, coordinates, rates)
@@ -164,17 +164,18 @@ def _handed_on(scenario: Scenario, vehicles) -> dict[str, tuple[float, float]]:
     return dict(state)
 
 
-def initial_vehicle(scenario: Scenario, tables: ContactTables, vehicles) -> dict[str, float]:
+def initial_vehicle(scenario: Scenario, tables: ContactTables, vehicles, skip=frozenset()) -> dict[str, float]:
     """Every vehicle's coordinates at t = 0: zero on a ``"flat"`` start; on a ``"profile"``
     start the static equilibrium on the road under its tyres, K y0 = R^T diag(k) r (K with the
-    tyres, R the tyres' rows, r the road elevations under them at t = 0; the bridge at rest)."""
+    tyres, R the tyres' rows, r the road elevations under them at t = 0; the bridge at rest).
+    ``skip``: names of passes whose coordinates are handed on (``Scenario.initial_state``): left out."""
     out: dict[str, float] = {}
     offset = 0
     for p, model in zip(scenario.passes, vehicles, strict=True):
         n_tyres = len(model.tyres)
         r = tables.r[0, offset : offset + n_tyres]
         offset += n_tyres
-        if not model.bodies:
+        if not model.bodies or p.name in skip:
             continue
         y0 = np.zeros(len(model.coordinates))
         if scenario.vehicle_start == "profile":

@@ -33,12 +33,23 @@ class Reuse:
     ----------
     size : int
         Entries kept; a sweep batch of a few speeds keeps one entry per speed of each kind.
+    geometry : bool
+        Keep what depends on the wheels' positions at every step (the contact tables' deck rows,
+        the loop's rows and the static response made from them; ``keeps``): default True. A
+        traffic stream's windows never repeat their wheels' positions, so it gives False, and no
+        run digests its positions or holds its rows for a key that never comes back.
     """
 
-    def __init__(self, size: int = 48):
+    def __init__(self, size: int = 48, geometry: bool = True):
         self.size = int(size)
+        self.geometry = bool(geometry)
         self._entries: OrderedDict = OrderedDict()
         self.hits = self.misses = 0
+
+    def keeps(self, kind: str) -> bool:
+        """Whether entries of ``kind`` are kept: ``"geometry"`` (per-step wheel positions) only with
+        ``geometry``, every other kind always."""
+        return self.geometry or kind != "geometry"
 
     def get(self, key: tuple, make: Callable[[], Any], anchors: tuple = ()) -> Any:
         """The value for ``key``, made by ``make()`` if it is not remembered. ``anchors``: the

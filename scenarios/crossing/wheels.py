@@ -137,7 +137,7 @@ def build_wheels(scenario, deck, layout: str, vehicles) -> Wheels:
             vel.append(p.direction * initial_speed(p))
             motions.append((index, p.direction))
             ys.append(y)
-            track.append(path_of(scenario.road, y, t.y, f"VehiclePass {p.name!r}: tyre {t.name}"))
+            track.append(_path(scenario.road, y, t.y, p.name, t.name))
             row_entries.append([(offset + i, v) for i, v in row])
         offset += width
     B = np.zeros((len(names), offset))
@@ -160,6 +160,17 @@ def build_wheels(scenario, deck, layout: str, vehicles) -> Wheels:
         _pass_motion(scenario) if any(p.speed.varies for p in scenario.passes) else None,
         tuple((p.name, model) for p, model in zip(scenario.passes, vehicles, strict=True)),
     )
+
+
+def _path(road, y: float, tyre_side: float, pass_name: str, tyre: str) -> str:
+    """``path_of(road, y, tyre_side, ...)``, found once per road, lateral position and side (kept in
+    the frozen road's ``__dict__``: a traffic stream's tyres run at a few lateral positions, window
+    after window); a tyre off every path raises ``path_of``'s error naming it."""
+    kept = road.__dict__.setdefault("_paths_of", {})
+    key = (float(y), tyre_side < 0)
+    if key not in kept:
+        kept[key] = path_of(road, y, tyre_side, f"VehiclePass {pass_name!r}: tyre {tyre}")
+    return kept[key]
 
 
 def _pass_motion(scenario):

@@ -176,7 +176,7 @@ def loop_rows(prepared, reuse: Reuse) -> tuple[np.ndarray, ...]:
             out = (np.ascontiguousarray(cols, dtype=np.int64), np.ascontiguousarray(rows.weights.reshape(nt, nw, -1)))
             return out if weights_only else out + (np.ascontiguousarray(rows.dweights_dx.reshape(nt, nw, -1)),)
 
-        return reuse.get(("loop rows", id(rows), n_dof), make, (rows,))
+        return reuse.get(("loop rows", id(rows), n_dof), make, (rows,)) if reuse.keeps("geometry") else make()
 
     cols, wts, dwts = reshaped(tables.rows)
     if tables.longitudinal_rows is not None:

@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from bridge_ffrf.files import append_bytes, write_text_atomic
+from postproc.fatigue import turning_points
 from postproc.rainflow_merge import RainflowCount
 
 HOUR = 3600.0
@@ -140,14 +141,17 @@ class FatigueCounts:
 
     def add(self, time: np.ndarray, result) -> None:
         hours = hour_of(time, self.start, self.n_hours)
+        one_hour = hours[0] == hours[-1]
         for c, k in self.categories.items():
-            x = result.channels[c]
+            # its reversals, found once: the count of the whole and of its hour read the same ones (the
+            # turning points of turning points are themselves, so each count finds the cycles it did)
+            x = turning_points(np.asarray(result.channels[c], float).ravel())
             self.whole[c].add(x)
-            for hour in np.unique(hours).tolist():
+            for hour in np.unique(hours).tolist() if not one_hour else [int(hours[0])]:
                 part = self.by_hour[c].get(hour)
                 if part is None:  # made only for a new hour (``setdefault`` would make one every window)
                     part = self.by_hour[c][hour] = RainflowCount(k, histogram=False)
-                part.add(x if hours[0] == hours[-1] else x[hours == hour])
+                part.add(x if one_hour else result.channels[c][hours == hour])
 
     def merge(self, later: FatigueCounts) -> FatigueCounts:
         """Add the counts of the stretch of stream after this one's (``RainflowCount.merge``)."""

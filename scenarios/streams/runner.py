@@ -81,7 +81,7 @@ def run_stream(
     reduce_ = None
     rows, notes, vehicles = [], {}, set()
     meter = Progress(len(windows), progress)
-    reuse = Reuse(size=8)  # the deck and mode shapes stay; each window's own rows are dropped soon
+    reuse = Reuse(size=8, geometry=False)  # the deck, mode shapes and vehicles stay; no window's rows repeat
     wall0 = _time.perf_counter()
     for k, w in enumerate(windows):
         # a window starting where the last one ended repeats its last sample: reduced once
