@@ -368,6 +368,17 @@ def test_docs_quote_the_spread_choice():
     through = [r for r in wrong if t * r["se_own_peaks [-]"] <= 0.05]
     assert {(r["bridge"], r["sensor"], r["speed [m/s]"]) for r in through} == {("paper", "two_axle_truck", 2.0)}
     assert sorted(round(100 * r["error [-]"]) for r in through) == [-32, -26]
+    # the check on other fresh roads afterwards (samples 4-6), and the numbers the docs quote from it
+    other = read_rows(root / "docs" / "driveby-spread" / "spread_4-5-6.csv", floats)
+    lines = bench.summary_lines(other)
+    generated = (root / "docs" / "driveby-spread" / "spread_4-5-6.md").read_text()
+    assert all(line in generated for line in lines)
+    assert "| bootstrap | 0.97 | 0.96 | 1 of 60 / 2 of 60 / 14 of 60 | 111 of 126 | 1 |" in lines
+    assert "| own_peaks | 0.96 | 0.95 | 2 of 60 / 3 of 60 / 9 of 60 | 106 of 126 | 2 |" in lines
+    (late,) = [
+        r for r in other if r["kind"] == "wrong" and r["other_flags"] == "ok" and t * r["se_bootstrap [-]"] <= 0.05
+    ]
+    assert (late["bridge"], late["sensor"], late["speed [m/s]"]) == ("paper", "two_axle_truck", 2.0)
 
 
 def test_matched_refuses_records_off_the_shape_and_bad_bands():
