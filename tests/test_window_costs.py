@@ -113,3 +113,14 @@ def test_a_windows_reversals_counted_once_are_the_histories_count():
     for h, part in hours.items():
         assert counts.by_hour["s"][h].residue == part.residue
         assert counts.by_hour["s"][h].closed_damage == part.closed_damage
+
+
+def test_a_bridges_channels_made_once_are_those_of_each_scenarios_requests(crossing):
+    """The bridge's part of ``all_channels`` is kept per bridge and requests: scenarios of one bridge
+    with other points, forces and speeds each get their own (their runs' units are the oracle)."""
+    from scenarios.crossing import SpeedChange, VehiclePass, all_channels
+
+    braking = crossing.with_(passes=[VehiclePass(paper_truck(), SpeedChange(20.0, -3.0, position=-5.0), name="t")])
+    for scenario in (crossing, crossing.with_(observe=("Node11",), forces=()), braking, crossing):
+        assert all_channels(scenario) == run(scenario, engine="compiled").units
+    assert "A1_G1.reaction_x" in all_channels(braking) and "A1_G1.reaction_x" not in all_channels(crossing)

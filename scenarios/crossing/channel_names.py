@@ -52,33 +52,47 @@ def all_channels(scenario, vehicles=None) -> dict[str, str]:
 
 
 def _all_channels(scenario, vehicles) -> dict[str, str]:
-    modal = scenario.bridge
-    out = {}
-    for o in scenario.observe:
-        if isinstance(o, str) and o in modal.bearing_names:
-            continue
-        name = o if isinstance(o, str) else o[0]
-        out.update({f"{name}.displacement": "m", f"{name}.velocity": "m/s", f"{name}.acceleration": "m/s^2"})
+    points, bridge = _bridge_channels(scenario)
+    out = dict(points)
     for stem in body_channel_stems(scenario, vehicles):
         unit = "m" if stem.endswith(".z") else "rad"
         out.update({f"{stem}.displacement": unit, f"{stem}.acceleration": f"{unit}/s^2"})
     for p, model in zip(scenario.passes, vehicles, strict=True):
         for t in model.tyres:
             out.update({f"{p.name}.{t.name}.load": "N", f"{p.name}.{t.name}.contact": "-"})
-    out.update(reaction_units(scenario))
-    out.update(force_units(scenario))
-    if scenario.record_modal:
-        for k in range(1, modal.n_modes + 1):
-            out.update({f"modal.{k}.displacement": MODAL_UNIT, f"modal.{k}.acceleration": f"{MODAL_UNIT}/s^2"})
+    out.update(bridge)
     return out
+
+
+def _bridge_channels(scenario) -> tuple[dict[str, str], dict[str, str]]:
+    """The observed points' channels, and the reactions', forces' and modal channels: what depends
+    on the bridge and the scenario's requests alone, made once per bridge and requests (kept in the
+    bridge's ``__dict__``: a traffic stream makes a scenario per window, of the same requests)."""
+    modal = scenario.bridge
+    key = (scenario.observe, scenario.forces, varying_speed(scenario), scenario.record_modal)
+    kept = modal.__dict__.setdefault("_bridge_channels", {})
+    if key not in kept:
+        points = {}
+        for o in scenario.observe:
+            if isinstance(o, str) and o in modal.bearing_names:
+                continue
+            name = o if isinstance(o, str) else o[0]
+            points.update({f"{name}.displacement": "m", f"{name}.velocity": "m/s", f"{name}.acceleration": "m/s^2"})
+        bridge = {**reaction_units(scenario), **force_units(scenario)}
+        if scenario.record_modal:
+            for k in range(1, modal.n_modes + 1):
+                bridge.update({f"modal.{k}.displacement": MODAL_UNIT, f"modal.{k}.acceleration": f"{MODAL_UNIT}/s^2"})
+        kept[key] = (points, bridge)
+    return kept[key]
 
 
 def reaction_units(scenario) -> dict[str, str]:
     """The bearing and footing channels (``_add_reactions``) with their units."""
     out = {}
+    longitudinal = varying_speed(scenario)
     for b in scenario.bridge.bearing_names:
         out.update({f"{b}.reaction": "N", f"{b}.reaction_quasistatic": "N"})
-        if varying_speed(scenario):
+        if longitudinal:
             out[f"{b}.reaction_x"] = "N"
     out.update(footing_units(scenario.bridge))
     return out

@@ -101,7 +101,8 @@ class CompiledEngine(Engine):
         loads = np.zeros((nt, len(prepared.wheels.names)))
         y[0] = vehicle["y0"]
         _initial_rates_and_bridge(scenario, prepared, q, dq, dy)
-        args = (h, _modes(modal, h), rows, tuple(vehicle[k] for k in VEHICLE_ARRAYS), bool(scenario.tyre_lift_off),
+        modes = reuse.get(("modes", id(modal), h), lambda: _modes(modal, h), (modal,))  # the kernel only reads them
+        args = (h, modes, rows, tuple(vehicle[k] for k in VEHICLE_ARRAYS), bool(scenario.tyre_lift_off),
                 int(options.max_contact_sets), (q, dq, ddq, y, dy, ddy, loads))  # fmt: skip
         wall = _time.perf_counter()
         if options.exited == "drop":

@@ -74,8 +74,9 @@ class ChannelStatistics:
     def add(self, time: np.ndarray, result) -> None:
         """Take in a window's ``result`` on stream times ``time`` [s]."""
         hours = hour_of(time, self.start, self.n_hours)
-        for hour in np.unique(hours).tolist():
-            mask = None if hours[0] == hours[-1] else hours == hour  # None: the window within one hour
+        one_hour = hours[0] == hours[-1]  # the stream's times ascend: then every sample is in that hour
+        for hour in [int(hours[0])] if one_hour else np.unique(hours).tolist():
+            mask = None if one_hour else hours == hour  # None: the window within one hour
             t = time if mask is None else time[mask]
             cell = self._cells.setdefault(hour, {})
             for c in self.channels:

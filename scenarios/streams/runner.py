@@ -82,6 +82,7 @@ def run_stream(
     rows, notes, vehicles = [], {}, set()
     meter = Progress(len(windows), progress)
     reuse = Reuse(size=8, geometry=False)  # the deck, mode shapes and vehicles stay; no window's rows repeat
+    options = run.engine_options()  # every window's
     wall0 = _time.perf_counter()
     for k, w in enumerate(windows):
         # a window starting where the last one ended repeats its last sample: reduced once
@@ -92,7 +93,7 @@ def run_stream(
             _check_requests(run, scenario)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            result = run_engine(scenario, engine=run.engine, options=run.engine_options(), reuse=reuse)
+            result = run_engine(scenario, engine=run.engine, options=options, reuse=reuse)
         _note_warnings(notes, caught, w)
         if reduce_ is None:
             reduce_ = _reductions(run, result, scenario.passes, out, clock, keep_envelope)
