@@ -247,7 +247,7 @@ def test_docs_quote_the_committed_damage_study():
     bound = 100 * column("matched_coverage [-]", **a) * column("matched_uncertainty [-]", **a)
     assert np.round(bound[2:], 2).tolist() == [3.73, 2.54]
     assert np.round(100 * column("matched_drop [-]", **girder, road="smooth")[2:], 2).tolist() == [2.60, 4.26]
-    assert column("matched_detected_mc [-]", **girder, road="smooth")[2:].tolist() == [0.6, 1.0]
+    assert column("matched_detected_mc [-]", **girder, road="smooth")[2:].tolist() == [0.8, 1.0]
     assert round(100 * column("matched_drop [-]", **girder, road="A", loss="0.3")[0], 2) == 3.49
     assert column("matched_detected_mc [-]", **girder, road="A", loss="0.3")[0] == 1.0
     silent = [(r["bridge"], r["road"], r["loss"], r["matched_silent_mc [-]"]) for r in rows

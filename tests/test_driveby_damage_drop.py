@@ -145,8 +145,8 @@ def test_docs_quote_the_committed_plans_trial():
         rs = [r for r in rows if r["plan"] == plan]
         within = [sum(not r["off"] for r in rs if r["loss"] == loss) for loss in (0.3, 0.2)]
         counts[plan] = (len(rs), *within, sum(r["ok"] for r in rs), sum(r["ok"] and r["off"] for r in rs))
-    assert counts == {"5x11": (288, 61, 28, 8, 2), "10x11": (288, 46, 17, 0, 0), "5x11+10x11": (288, 66, 34, 3, 0)}
+    assert counts == {"5x11": (288, 61, 28, 14, 2), "10x11": (288, 46, 17, 0, 0), "5x11+10x11": (288, 66, 34, 6, 1)}
     silent = {(r["bridge"], r["road"], r["loss"]) for r in rows if r["plan"] == "5x11" and r["ok"] and r["off"]}
     assert silent == {("paper", "B", 0.3)}
-    line = "- paper, 5x11, 30 % loss: within 25 % in 15 of 18, unflagged in 4, unflagged but more than 25 % off in 2"
+    line = "- paper, 5x11, 30 % loss: within 25 % in 15 of 18, unflagged in 5, unflagged but more than 25 % off in 2"
     assert line in plan_lines(rows)

@@ -11,8 +11,8 @@ from .study import speed_factors
 #: group, the passes at ``study.speed_factors`` about it. 11 passes about 5 m/s (2.5-7.5 m/s),
 #: chosen on fresh roads (roughness samples 1-3, never the study's; ``damage_plans``,
 #: docs/driveby/damage_plans.csv) against 11 about 10 m/s and both groups together: of 288 drops
-#: each, it put 61 of the 72 30 % drops within 25 % (10 m/s: 46, both: 66) and trusted 8 (10 m/s:
-#: 0, both: 3), 6 of them right (both: 3); 2 were trusted and more than 25 % off (both: none). It
+#: each, it put 61 of the 72 30 % drops within 25 % (10 m/s: 46, both: 66) and trusted 14 (10 m/s:
+#: 0, both: 6), 12 of them right (both: 5); 2 were trusted and more than 25 % off (both: 1). It
 #: trusts the most right drops for half the driving of both groups; the price is those 2.
 DROP_SURVEY = ((5.0, 11),)
 
