@@ -36,30 +36,41 @@ def _style(k: int) -> dict:
     return {"color": f"C{k % 10}", "ls": "-" if k < 10 else "--"}
 
 
-#: [%] where a failed median (flagged, or none found) is drawn, as a cross above the lines.
-FAILED_AT = 30.0
+#: [%] where the band of failed medians (flagged, or none found) starts, above the lines: each
+#: method's crosses in its own row, ``FAILED_STEP`` times the row below, so that crosses of
+#: several methods at one speed do not hide each other's colours.
+FAILED_AT, FAILED_STEP = 30.0, 1.25
+
+
+def failed_row(k: int) -> float:
+    """[%] the height of the k-th method's failed medians in ``plot_error_against_speed``."""
+    return FAILED_AT * FAILED_STEP**k
 
 
 def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=None, methods=None):
     """Median abs(error) [%] of mode 1 against speed, a line per (signal, method, sensor) (of
     ``methods``, default those in ``rows``, in that order for the colours); flagged results
-    count as failed (infinite), and a median that is a failure is drawn as a cross at
-    ``FAILED_AT``, not joined to the line (which runs through the medians that are numbers)."""
+    count as failed (infinite), and a median that is a failure is drawn as a cross in the
+    method's own row of the shaded band above ``FAILED_AT`` (``failed_row``), not joined to the
+    line (which runs through the medians that are numbers)."""
     import matplotlib.pyplot as plt
 
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 4))
     picked = s.select(rows, bridge=bridge, road=road, traffic=traffic, mode=1)
     speeds = np.array(sorted({r["speed [m/s]"] for r in picked}))
-    for k, key in enumerate(methods if methods is not None else s.methods_of(picked)):
+    keys = methods if methods is not None else s.methods_of(picked)
+    top = failed_row(len(keys))
+    ax.axhspan(FAILED_AT / FAILED_STEP, top, color="0.92", zorder=0)
+    for k, key in enumerate(keys):
         if not s.select(picked, **s.of_method(key)):
             continue
         e = np.array([100 * s.median_error(picked, **s.of_method(key), **{"speed [m/s]": v}) for v in speeds])
         failed = ~np.isfinite(e)
         ax.semilogy(speeds, np.where(failed, np.nan, e), marker="o", ms=3, label=s.method_label(key), **_style(k))
-        ax.plot(speeds[failed], np.full(failed.sum(), FAILED_AT), "x", color=_style(k)["color"])
+        ax.plot(speeds[failed], np.full(failed.sum(), failed_row(k)), "x", ms=4, color=_style(k)["color"])
     ax.axhline(2.0, color="k", ls=":", lw=0.8)
-    ax.set_ylim(0.01, FAILED_AT * 1.3)
+    ax.set_ylim(0.01, top)
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel("median |error| of mode 1 [%]")
     ax.set_title(f"road {road}")
@@ -92,7 +103,8 @@ def write_error_figure(rows, bridge: str, traffic: bool, path):
     labels = [s.method_label(m) for m in methods if s.method_label(m) in entries]
     fig.legend([entries[x] for x in labels], labels, loc="lower center", ncol=LEGEND_COLUMNS, fontsize=7,
                frameon=False)  # fmt: skip
-    fig.suptitle(f"{bridge}, {'with' if traffic else 'without'} other traffic (x: median failed, flagged)")
+    what = "with" if traffic else "without"
+    fig.suptitle(f"{bridge}, {what} other traffic (x in the grey band: median failed, flagged; a row per method)")
     fig.tight_layout(rect=(0, (0.22 * legend_rows + 0.1) / height, 1, 1))
     check_labelled(fig)
     write_figure_atomic(fig, path, dpi=110)
