@@ -19,7 +19,8 @@ HELP = "drive-by monitoring: bridge frequencies identified from a passing sensor
 WRITES = {
     "driveby.csv": "one row per identified frequency: bridge, speed, road, method, error, flag",
     "damage.csv": "with the damage study: frequency drops and positions",
-    "damage_*.png": "with the damage study: the apparent profile's change along each bridge",
+    "damage_*.png": "with the damage study: damage_<bridge>.png, the apparent profile's change along each "
+    "bridge; damage_drop.png, the matched survey's frequency drops against the true ones",
     "driveby.md": "the report: errors, flags and their shares per road class",
     "spectra_*.png": "the contact-point spectra per bridge",
     "error_*.png": "error against speed per method and road class",
