@@ -237,8 +237,10 @@ def summary_markdown(rows, damage, settings, command: str, wall_time_s: float) -
         *smooth_lines(rows, bridges),
     ]  # fmt: skip
     for b in bridges:
-        f_true = sorted({r["f_true [Hz]"] for r in rows if r["bridge"] == b})
-        lines += ["", f"## {b} (true bending frequencies {', '.join(f'{f:.4g}' for f in f_true)} Hz)", ""]
+        # each frequency once as printed: rows read back from the csv (6 digits) beside rows made in
+        # memory hold the same frequency as two floats
+        f_true = dict.fromkeys(f"{f:.4g}" for f in sorted({r["f_true [Hz]"] for r in rows if r["bridge"] == b}))
+        lines += ["", f"## {b} (true bending frequencies {', '.join(f_true)} Hz)", ""]
         for traffic in settings.traffic:
             lines += [f"Median |error| of mode 1 [%], all speeds, {'with' if traffic else 'without'} other traffic:",
                       "", *method_table(rows, b, traffic), ""]  # fmt: skip
