@@ -29,6 +29,18 @@ def test_peak_uncertainty_factor_closed_forms():
     assert PEAK_KAPPA > hann and PEAK_KAPPA == pytest.approx(2.01, abs=0.005)
 
 
+def test_peak_uncertainty_factor_of_an_asymmetric_envelope_is_about_its_centroid():
+    # a ramp a = t seen by the matched window: the Cramer-Rao bound with unknown phase takes
+    # int a^2 (t - t_bar)^2 = 1/80 about t_bar = 3/4 (Kay 1993, ch. 3), so kappa = 1/2 sqrt((1/3) /
+    # (2 / 80)) = 1/2 sqrt(40/3); about the record's middle it would be 1/2 sqrt(5) = 1.12, a
+    # stated uncertainty 1.6 times too small; 1e-6: the trapezoid rule
+    ramp = peak_uncertainty_factor(lambda t: t, window="matched")
+    assert ramp == pytest.approx(0.5 * np.sqrt(40 / 3), rel=1e-6)
+    # a symmetric envelope's centroid is the middle: the one half-wave's closed form holds
+    one = peak_uncertainty_factor(lambda t: np.sin(np.pi * t), window="matched")
+    assert one == pytest.approx(0.5 * np.sqrt(6 * np.pi**2 / (np.pi**2 - 6)), rel=1e-6)
+
+
 def test_frequency_uncertainty_matches_a_monte_carlo_of_the_peak_picking():
     # a mode seen through one half-wave (2.5 Hz, 5 s) in white noise: the standard deviation of
     # identify's own peak picking over 300 noise seeds against the formula from each record's
@@ -225,3 +237,15 @@ def test_blind_of_an_average_is_its_passes_root_mean_square_gain():
     assert np.sqrt(np.mean(np.square(gains))) > 0.5 and found.trusted
     (alone,) = blind_average([Identification(2.98, 10.0)], lags[:1], [2.98])
     assert alone.flags == ("blind",)
+
+
+def test_stack_spread_refuses_too_few_draws_and_a_band_without_frequencies():
+    from scenarios.driveby.matched import stack_spread
+
+    f = np.linspace(0.0, 5.0, 51)
+    each = np.ones((3, f.size))
+    with pytest.raises(ValueError, match="draws"):
+        stack_spread(f, each, (1.0, 2.0), draws=1)  # one draw has no standard deviation
+    with pytest.raises(ValueError, match="holds none of the frequencies"):
+        stack_spread(f, each, (7.0, 8.0))
+    assert np.isnan(stack_spread(f, each[:1], (1.0, 2.0)))  # one pass: nothing to resample

@@ -157,8 +157,9 @@ def test_matched_kappa_is_the_mode_s_own(half_waves, kappa):
 
 @pytest.mark.parametrize(("f", "half_wave", "half_waves"), [(2.98, 30.0, 2), (2.52, 25.0, 1)])
 def test_the_matched_uncertainty_matches_a_monte_carlo_per_mode(f, half_wave, half_waves):
-    # one slow pass (5 m/s: the v phi' and v^2 phi'' parts that kappa leaves out are 3 % and 0.1 % of
-    # the record) in white noise at 3 times its RMS, 150 noise seeds: the standard deviation of
+    # one slow pass (5 m/s: the 2 v phi' q' and v^2 phi'' q parts that kappa leaves out are about
+    # v / (L f) = 6-8 % and (v / (2 L f))^2 = 0.1-0.2 % of the record) in white noise at 3 times
+    # its RMS, 150 noise seeds: the standard deviation of
     # identify_matched's own frequency against the median of its stated uncertainty; 15 %: the
     # sampling error of a standard deviation from 150 draws is 6 %, and each record's
     # peak-to-median ratio is a noisy estimate. One half-wave's kappa for the two half-waves would

@@ -39,10 +39,20 @@ def test_warm_up_compiles_the_table_kernels_signatures_a_plate_deck_crossing_use
 
 
 def test_kernel_cached_asks_for_every_kernel(monkeypatch):
-    # a table kernel missing from numba's cache makes the warm-up announce its compilation
+    # every kernel cached but one table kernel: the warm-up must announce its compilation
+    from scenarios.engines import block_loop, newmark_loop
+
+    class Cached:
+        signatures = ["compiled"]
+
     class Missing:
         signatures: list = []
         _cache = None  # no index to read: not cached
 
+    monkeypatch.setattr(newmark_loop, "integrate", Cached())
+    monkeypatch.setattr(block_loop, "integrate_blocks", Cached())
+    for name in ("_plate_rows", "_surface", "_wheel_columns"):
+        monkeypatch.setattr(table_kernels, name, Cached())
+    assert warm.kernel_cached() is True
     monkeypatch.setattr(table_kernels, "_wheel_columns", Missing())
     assert warm.kernel_cached() is False

@@ -49,7 +49,9 @@ def test_a_reuse_without_geometry_keeps_no_wheel_positions_and_changes_no_number
     kinds = {key[0] for key in reuse._entries}
     assert kinds and not kinds & {"rows", "longitudinal rows", "static response", "loop rows"}, kinds
     assert "deck" in kinds and "vehicles" in kinds  # what does not depend on the wheel positions stays
-    assert Reuse().keeps("geometry") and not reuse.keeps("geometry") and reuse.keeps("anything else")
+    assert Reuse().keeps("geometry") and not reuse.keeps("geometry") and reuse.keeps("bridge")
+    with pytest.raises(ValueError, match="kind"):
+        reuse.keeps("geometery")
 
 
 def test_the_channels_chosen_alone_are_those_of_every_channel(crossing):

@@ -19,6 +19,13 @@ from typing import Any
 
 import numpy as np
 
+from bridge_ffrf import validation as v
+
+#: The kinds of entry ``Reuse.keeps`` answers for: ``"geometry"``, what depends on the wheels'
+#: positions at every step; ``"bridge"``, what depends on the bridge, the vehicles and the step
+#: only (always kept).
+KINDS = ("geometry", "bridge")
+
 
 def digest(array: np.ndarray) -> tuple:
     """A key for an array's value: dtype, shape and a 128-bit BLAKE2 digest of its bytes."""
@@ -47,8 +54,10 @@ class Reuse:
         self.hits = self.misses = 0
 
     def keeps(self, kind: str) -> bool:
-        """Whether entries of ``kind`` are kept: ``"geometry"`` (per-step wheel positions) only with
-        ``geometry``, every other kind always."""
+        """Whether entries of ``kind`` (one of ``KINDS``) are kept: ``"geometry"`` (per-step wheel
+        positions) only with ``geometry``, ``"bridge"`` always; any other kind is refused (a
+        misspelt kind must not keep geometry silently)."""
+        v.choice("Reuse.keeps", "kind", kind, KINDS)
         return self.geometry or kind != "geometry"
 
     def get(self, key: tuple, make: Callable[[], Any], anchors: tuple = ()) -> Any:

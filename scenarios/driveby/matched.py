@@ -110,9 +110,11 @@ def matched_kappa(shape) -> float:
     are both the mode's ``shape`` along the path ((x [m], phi [-]); the estimator weighs the record
     by the shape it expects, ``uncertainty.peak_uncertainty_factor``'s ``"matched"``), with t the
     position over the path's length (a constant speed). Per mode: 1.96 for one half-wave of a
-    sine, 1.33 for two (a mode whose shape changes sign is seen at full amplitude for more of the
-    crossing, so its frequency is fixed better). It counts the shape's phi q'' part of the record
-    only; the v^2 phi'' q and 2 v phi' q' parts are smaller by (v / (2 L_k f))^2 and v / (2 L_k f)."""
+    sine, 1.33 for two (a shape that changes sign puts more of the record's weight near its ends,
+    far from its centroid, where a frequency error shows most as a phase error, so its frequency
+    is fixed better). It counts the shape's phi q'' part of the record only; the v^2 phi'' q and
+    2 v phi' q' parts are smaller by about (v / (2 L_k f))^2 and v / (L_k f) (L_k the half-wave's
+    length: at 10-15 m/s on the study's bridges the second is 16-24 % of the record)."""
     x, phi = (np.asarray(a, float) for a in shape)
     return peak_uncertainty_factor(lambda t: np.interp(x[0] + t * (x[-1] - x[0]), x, phi), window="matched")
 
@@ -233,12 +235,17 @@ def stack_spread(frequency, each, band, draws: int = BOOTSTRAP_DRAWS, seed: int 
     replacement, each draw's stack averaged and its peak in ``band`` [Hz] picked as
     ``identify_matched`` does, and the draws' standard deviation (Efron 1979, "Bootstrap
     methods: another look at the jackknife", Ann. Statist. 7(1), 1-26; Efron & Tibshirani 1993,
-    "An Introduction to the Bootstrap", Chapman & Hall, ch. 6). NaN for fewer than two passes."""
+    "An Introduction to the Bootstrap", Chapman & Hall, ch. 6). NaN for fewer than two passes;
+    ``draws`` below 2 (no standard deviation) and a band holding no frequency are refused."""
+    v.integer("stack_spread", "draws", draws, low=2)
     each = np.asarray(each, float)
     if len(each) < 2:
         return float("nan")
     f = np.asarray(frequency, float)
     inside = np.nonzero((f >= band[0]) & (f <= band[1]))[0]
+    if not inside.size:
+        raise ValueError(f"stack_spread: band {tuple(band)} [Hz] holds none of the frequencies "
+                         f"{f[0]:.4g}-{f[-1]:.4g} Hz; give a band inside them")  # fmt: skip
     near = slice(max(inside[0] - 1, 0), inside[-1] + 2)  # the band and a neighbour each side (the parabola)
     rng = np.random.default_rng(seed)
     picks = [pick_peak(f[near], np.sqrt(each[rng.integers(0, len(each), len(each)), near].mean(axis=0)), band)

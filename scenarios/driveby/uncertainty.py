@@ -46,20 +46,26 @@ def peak_uncertainty_factor(envelope=None, window: str = "hann", points: int = 4
     shape it expects, ``matched``) and an amplitude ``envelope`` (a function of t in [0, 1];
     None: constant).
 
-    With ``"matched"`` (w = a) kappa is 1/2 sqrt(int a^2 / (2 int a^2 u^2)): the Cramer-Rao bound
-    of a tone of envelope a (Rife & Boorstyn 1974, with a known amplitude modulation); for n
+    With ``"matched"`` (w = a) kappa is 1/2 sqrt(int a^2 / (2 int a^2 u^2)), u = t - t_bar from the
+    centroid t_bar = int a^2 t / int a^2: the Cramer-Rao bound of a tone of envelope a with unknown
+    phase (Rife & Boorstyn 1974; Kay 1993, Fundamentals of Statistical Signal Processing:
+    Estimation Theory, ch. 3, for a known amplitude modulation); a ramp a = t gives
+    1/2 sqrt(40/3) = 1.83 (t_bar = 3/4; about the middle it would be 1.12). For n
     half-waves of a sine, a = sin(n pi t), int a^2 u^2 = 1/24 - 1/(4 pi^2 n^2), so
     kappa_n = 1/2 sqrt(6 pi^2 n^2 / (pi^2 n^2 - 6)): 1.96 for one half-wave, 1.33 for two, and
     sqrt(3/2) = 1.22 (the constant amplitude) as n grows."""
     v.choice("peak_uncertainty_factor", "window", window, ("hann", "sine", "boxcar", "matched"))
     t = np.linspace(0.0, 1.0, points)
-    u = t - 0.5
     a = np.ones_like(t) if envelope is None else np.asarray(envelope(t), float)
     w = a if window == "matched" else {"hann": np.sin(np.pi * t) ** 2, "sine": np.sin(np.pi * t),
                                        "boxcar": np.ones_like(t)}[window]  # fmt: skip
 
     def integral(y):
         return float(np.trapezoid(y, t))
+
+    # time from the record's weighted centroid (with the phase unknown, the frequency's error
+    # is about it: the Cramer-Rao bound's sum of a^2 (t - t_bar)^2); 1/2 for a symmetric record
+    u = t - integral(w * a * t) / integral(w * a)
 
     ratio = integral(w * a) ** 2 * integral(w**2 * u**2) / (2 * integral(w**2) * integral(w * a * u**2) ** 2)
     return 0.5 * float(np.sqrt(ratio))
