@@ -150,3 +150,33 @@ def test_docs_quote_the_committed_plans_trial():
     assert silent == {("paper", "B", 0.3)}
     line = "- paper, 5x11, 30 % loss: within 25 % in 15 of 18, unflagged in 5, unflagged but more than 25 % off in 2"
     assert line in plan_lines(rows)
+
+
+def test_docs_quote_the_plans_trials_coverage_of_the_drop_bound():
+    # docs/driveby.md, "The drop by the matched survey": on fresh roads the chosen plan's 95 % bound
+    # holds the true drop less often than 95 %, from docs/driveby/damage_plans.csv
+    import csv
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    with open(root / "docs" / "driveby" / "damage_plans.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["plan"] == "5x11"]
+
+    def inside(r) -> bool:
+        error = abs(float(r["drop [-]"]) - float(r["drop_true [-]"]))
+        return error <= float(r["coverage [-]"]) * float(r["uncertainty [-]"])
+
+    def share(rs) -> int:
+        return round(100 * sum(inside(r) for r in rs) / len(rs))
+
+    by_road = {road: share([r for r in rows if r["road"] == road]) for road in "ABC"}
+    trusted = [r for r in rows if r["flag"] == "ok"]
+    text = " ".join((root / "docs" / "driveby.md").read_text().split())
+    classes = ", ".join(f"{'class ' if road == 'A' else ''}{road} {by_road[road]} %" for road in "ABC")
+    expected = (
+        f"of the {len(rows)} drops of the chosen plan below (`5x11` in `damage_plans.csv`), "
+        f"{share(rows)} % lie within their 95 % bound ({classes}), "
+        f"and of the {len(trusted)} it trusts {share(trusted)} %"
+    )
+    assert expected in text
+    assert share(rows) < 95  # the bound does not cover the road's shared part: what the docs say

@@ -65,7 +65,8 @@ degrees of freedom times that standard error exceeds ``tolerance`` of f (the sur
 (roughness samples 1-3, ``benchmarks/driveby_spread.py``, docs/driveby.md): there the
 bootstrap's 95 % interval covered 96 % of the right answers' errors, where the jackknife's
 (Efron & Stein 1981) covered 77 % and the sandwich's (its linearisation) 62 %, and it let no
-answer in a band without a bridge mode through unflagged. Cochran's Q (Cochran 1954) of the
+answer in a band without a bridge mode through unflagged; on samples 4-6, held out from that
+choice, it covered 97 % and let 1 of 126 through (the passes' own peaks' test: 2). Cochran's Q (Cochran 1954) of the
 passes' own peaks against their own noise bounds rejected 138 of the 180 right answers: the
 road-driven forcing moves each pass's peak far beyond its noise, so heterogeneity is the rule,
 not the sign of a wrong peak.
