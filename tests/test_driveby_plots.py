@@ -9,7 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from scenarios.driveby.plots import FAILED_AT, failed_row, plot_error_against_speed  # noqa: E402
+from scenarios.driveby.plots import FAILED_AT, FAILED_STEP, failed_row, plot_error_against_speed  # noqa: E402
 
 
 def _row(method: str, speed: float, error: float, flag: str) -> dict:
@@ -31,4 +31,6 @@ def test_failed_medians_of_several_methods_at_one_speed_do_not_hide_each_other()
     y = np.asarray(matched.get_ydata(), float)  # the line runs through the number, not the failure
     assert np.isclose(y[0], 0.4) and np.isnan(y[1])
     assert failed_row(2) > failed_row(1) > failed_row(0) == FAILED_AT
+    labels = dict(zip(ax.get_yticks(), (t.get_text() for t in ax.get_yticklabels()), strict=True))  # none in the band
+    assert [x for y, x in labels.items() if y >= FAILED_AT / FAILED_STEP] == ["failed"]
     plt.close(fig)

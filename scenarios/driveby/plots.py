@@ -60,7 +60,7 @@ def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=Non
     picked = s.select(rows, bridge=bridge, road=road, traffic=traffic, mode=1)
     speeds = np.array(sorted({r["speed [m/s]"] for r in picked}))
     keys = methods if methods is not None else s.methods_of(picked)
-    top = failed_row(len(keys))
+    top = failed_row(len(keys))  # a row above the last
     ax.axhspan(FAILED_AT / FAILED_STEP, top, color="0.92", zorder=0)
     for k, key in enumerate(keys):
         if not s.select(picked, **s.of_method(key)):
@@ -71,6 +71,13 @@ def plot_error_against_speed(rows, bridge: str, road: str, traffic: bool, ax=Non
         ax.plot(speeds[failed], np.full(failed.sum(), failed_row(k)), "x", ms=4, color=_style(k)["color"])
     ax.axhline(2.0, color="k", ls=":", lw=0.8)
     ax.set_ylim(0.01, top)
+    # no number inside the band, which holds failures, not errors: one tick there, "failed"
+    from matplotlib.ticker import NullLocator
+
+    ticks = [y for y in (0.01, 0.1, 1.0, 10.0) if y < FAILED_AT / FAILED_STEP]
+    middle = float(np.sqrt(FAILED_AT * failed_row(max(len(keys) - 1, 0))))
+    ax.set_yticks([*ticks, middle], [f"{y:g}" for y in ticks] + ["failed"])
+    ax.yaxis.set_minor_locator(NullLocator())
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel("median |error| of mode 1 [%]")
     ax.set_title(f"road {road}")
