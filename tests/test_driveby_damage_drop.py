@@ -77,6 +77,8 @@ def test_equal_states_give_no_drop_and_are_flagged():
     sound, _, band = two_states(0.05, 0.5, 2)
     found = matched_drop(sound, sound, band)
     assert found.drop == 0.0 and found.u_jackknife == 0.0 and found.flag == "drop uncertain"
+    # a state holds arrays: compared by identity (a generated == would raise numpy's ambiguous truth)
+    assert sound == sound and sound != two_states(0.05, 0.5, 2)[0]
 
 
 def test_noise_alone_in_the_damaged_state_carries_its_flag():

@@ -71,7 +71,7 @@ DROP_LEVEL = 0.95
 HARD_FLAGS = ("edge", "snr", "vehicle", "road", "blind")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # it holds arrays: compared by identity, not by an ambiguous ==
 class StateStack:
     """One state's matched survey of one mode: its identification (``matched.identify_matched``),
     the stack's frequencies [Hz] and the passes' scaled matched spectra (passes x frequencies) [-],
