@@ -109,8 +109,9 @@ def state_stack(records, fs: float, band, shape, vehicle_hz=(), roads=None, outl
     ``shape`` (the sound bridge's), ``vehicle_hz`` [Hz] and ``roads`` (the records' road-only
     parts) for its flags; ``outlier_level`` [-] as ``identify_matched`` (``None``: its default)."""
     options = {} if outlier_level is None else {"outlier_level": outlier_level}
-    ident = identify_matched(records, fs, band, shape, vehicle_hz, roads, warn=False, **options)
-    f, _, each, _ = matched_stack(records, fs, band, shape)
+    stacked = matched_stack(records, fs, band, shape)  # made once: the identification reads it too
+    ident = identify_matched(records, fs, band, shape, vehicle_hz, roads, warn=False, stacked=stacked, **options)
+    f, _, each, _ = stacked
     return StateStack(ident, f, each, tuple(float(s) for _, _, s in records))
 
 

@@ -256,7 +256,7 @@ def stack_spread(frequency, each, band, draws: int = BOOTSTRAP_DRAWS, seed: int 
 
 def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
                      tolerance: float = DEFAULT_TOLERANCE, outlier_level: float = DEFAULT_OUTLIER_LEVEL,
-                     warn: bool = True) -> Identification:  # fmt: skip
+                     warn: bool = True, stacked=None) -> Identification:  # fmt: skip
     """The flagged frequency [Hz] of one mode from a survey's passes by the matched stack.
 
     Parameters
@@ -278,8 +278,11 @@ def identify_matched(records, fs: float, band, shape, vehicle_hz=(), roads=None,
         As ``methods.identify_flagged`` [-].
     warn : bool
         Warn (``quality.UntrustedIdentification``) when the mode is flagged.
+    stacked : tuple, optional
+        ``matched_stack(records, fs, band, shape)``, where the caller has made it already (it is
+        not made again); None: made here.
     """
-    f, stack, each, scales = matched_stack(records, fs, band, shape)
+    f, stack, each, scales = matched_stack(records, fs, band, shape) if stacked is None else stacked
     inside = np.nonzero((f >= band[0]) & (f <= band[1]))[0]
     if len(inside) < 3:
         raise ValueError(f"identify_matched.band {tuple(band)!r} Hz holds {len(inside)} of the stack's frequencies "
